@@ -1,0 +1,1 @@
+"""propnoise.acoustics"""

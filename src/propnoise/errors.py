@@ -1,0 +1,73 @@
+"""Exceptions and input checks shared by every propnoise component.
+
+Components raise :class:`InputRangeError` when an input is out of its physical range during a
+run. It derives from both :class:`openmdao.api.AnalysisError` (so drivers such as SNOPT or a
+line search can back off) and :class:`ValueError` (so plain-function users get the usual type).
+Bad *options* found at setup raise a plain :class:`ValueError`.
+"""
+
+import numpy as np
+import openmdao.api as om
+
+
+class InputRangeError(om.AnalysisError, ValueError):
+    """An input of a propnoise kernel or component is outside the range it accepts."""
+
+
+def _first_bad(mask):
+    """Index tuple of the first True in ``mask`` (for messages)."""
+    idx = np.argwhere(mask)[0]
+    return tuple(int(i) for i in idx)
+
+
+def _fmt(where):
+    return f"{where}: " if where else ""
+
+
+def check_finite(name, value, where=""):
+    """Raise :class:`InputRangeError` if any entry of ``value`` is NaN or infinite."""
+    value = np.real(np.asarray(value))
+    bad = ~np.isfinite(value)
+    if np.any(bad):
+        idx = _first_bad(bad) if value.ndim else ()
+        v = value[idx] if value.ndim else value
+        raise InputRangeError(
+            f"{_fmt(where)}'{name}' must be finite; got {v} at index {idx} "
+            f"({int(bad.sum())} non-finite entries)"
+        )
+
+
+def check_bound(name, value, lower=None, upper=None, lower_inclusive=False,
+                upper_inclusive=False, units="", where=""):
+    """Check ``lower < value < upper`` (or ``<=`` where inclusive) and finiteness.
+
+    Raises :class:`InputRangeError` naming the variable, the bound, the offending value and
+    its index.
+    """
+    check_finite(name, value, where)
+    value = np.real(np.asarray(value))
+    u = f" {units}" if units else ""
+    if lower is not None:
+        bad = value < lower if lower_inclusive else value <= lower
+        if np.any(bad):
+            idx = _first_bad(bad) if value.ndim else ()
+            v = value[idx] if value.ndim else value
+            op = ">=" if lower_inclusive else ">"
+            raise InputRangeError(
+                f"{_fmt(where)}'{name}' must be {op} {lower}{u}; got {v}{u} at index {idx}"
+            )
+    if upper is not None:
+        bad = value > upper if upper_inclusive else value >= upper
+        if np.any(bad):
+            idx = _first_bad(bad) if value.ndim else ()
+            v = value[idx] if value.ndim else value
+            op = "<=" if upper_inclusive else "<"
+            raise InputRangeError(
+                f"{_fmt(where)}'{name}' must be {op} {upper}{u}; got {v}{u} at index {idx}"
+            )
+
+
+def check_positive_option(name, value):
+    """Setup-time check of an integer/float option; raises ``ValueError``."""
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"option '{name}' must be > 0; got {value!r}")
