@@ -1,0 +1,281 @@
+"""A-weighting and blade-passing-harmonic kernels (plain numpy, complex-step safe).
+
+This module holds the numerics behind :class:`propnoise.acoustics.harmonics_comp.HarmonicsComp`:
+
+* the IEC 61672-1 frequency weighting A(f) in dB and its derivative dA/df;
+* the mean-square pressure of each blade-passing harmonic of a periodic record, from a discrete
+  Fourier transform written as real cosine/sine matrices (so the derivative with respect to the
+  pressure samples is exact and cheap);
+* sound pressure levels of those mean squares and the A-weighted overall level.
+
+Record convention
+-----------------
+A record ``p`` holds one blade-passage period T = 2*pi / (B*Omega) sampled at ``N = num_times``
+uniform instants t_j = t_0 + j*T/N, j = 0..N-1 (no endpoint), along its last axis. DFT bin m is
+then the m-th blade-passing harmonic, frequency f_m = m*B*Omega / (2*pi) = m*BPF. With
+P_m = sum_j p_j exp(-2*pi*i*m*j/N) the mean square of harmonic m is
+
+* 2*|P_m|**2 / N**2 for 1 <= m < N/2 (the fully resolved harmonics; there are (N-1)//2 of them),
+* |P_m|**2 / N**2 for m = N/2 when N is even (the Nyquist bin: only the cosine part of that
+  harmonic is seen, so it is not a resolved harmonic and is reported only if asked for).
+
+Bins 1..N//2 together satisfy Parseval's theorem: their mean squares sum to mean((p - mean p)**2),
+the quantity the unweighted OASPL uses. The start time t_0 only changes phases, never the
+mean squares.
+
+Log of zero
+-----------
+An exactly zero harmonic would give -inf dB and an infinite derivative of the level. Every level
+here is therefore computed from ``mean_square + MS_FLOOR`` with ``MS_FLOOR = (1e-12 Pa)**2``,
+i.e. a floor of 10*log10(1e-24 / (20e-6)**2) = -146.0 dB, far below any audible or numerically
+meaningful tonal level (the change to a 0 dB harmonic is 1e-14 dB). Levels are then always
+finite, and so are their derivatives: d(level)/dp is bounded by 10/ln(10) / (2*sqrt(MS_FLOOR))
+times the DFT row norm, and is exactly zero at an exactly zero harmonic.
+
+References
+----------
+IEC 61672-1:2013, *Electroacoustics - Sound level meters - Part 1: Specifications*, Annex E
+(eq. E.6 and the constants f1..f4, A1000) and Table 3 (weightings at the base-ten nominal
+frequencies).
+"""
+
+import numpy as np
+
+from propnoise.errors import check_bound
+
+#: Reference pressure for sound pressure levels in air [Pa].
+P_REF = 20e-6
+#: Floor added to every mean-square pressure before taking a level [Pa**2]: (1e-12 Pa)**2.
+MS_FLOOR = 1e-24
+
+#: IEC 61672-1 Annex E pole frequencies [Hz].
+A_WEIGHTING_F1 = 20.598997
+A_WEIGHTING_F2 = 107.65265
+A_WEIGHTING_F3 = 737.86223
+A_WEIGHTING_F4 = 12194.217
+#: IEC 61672-1 normalisation constant [dB], so that A(1000 Hz) = 0 to within 0.001 dB.
+A_WEIGHTING_A1000 = -2.000
+
+_DB20 = 20.0 / np.log(10.0)  # dB per neper of amplitude
+_DB10 = 10.0 / np.log(10.0)  # dB per neper of power
+
+
+def a_weighting_db(frequency):
+    """IEC 61672-1 A-weighting A(f) [dB].
+
+    A(f) = 20 log10[ f4**2 f**4 / ((f**2 + f1**2) sqrt(f**2 + f2**2) sqrt(f**2 + f3**2)
+    (f**2 + f4**2)) ] - A1000, IEC 61672-1:2013 eq. (E.6).
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequency f [Hz], any shape, > 0 (A(f) -> -inf as f -> 0). May be complex (complex step).
+
+    Returns
+    -------
+    ndarray
+        A(f) [dB], shape of ``frequency``.
+
+    Raises
+    ------
+    InputRangeError
+        If any frequency is not finite or not > 0.
+    """
+    f = np.asarray(frequency)
+    check_bound("frequency", f, lower=0.0, units="Hz", where="a_weighting_db")
+    f_sq = f * f
+    # Written as a sum of logs so that large and small f neither overflow nor underflow.
+    log_ratio = (2.0 * np.log(A_WEIGHTING_F4) + 2.0 * np.log(f_sq)
+                 - np.log(f_sq + A_WEIGHTING_F1**2)
+                 - 0.5 * np.log(f_sq + A_WEIGHTING_F2**2)
+                 - 0.5 * np.log(f_sq + A_WEIGHTING_F3**2)
+                 - np.log(f_sq + A_WEIGHTING_F4**2))
+    return _DB20 * log_ratio - A_WEIGHTING_A1000
+
+
+def a_weighting_db_derivative(frequency):
+    """Derivative dA/df [dB/Hz] of :func:`a_weighting_db`.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequency f [Hz], any shape, > 0.
+
+    Returns
+    -------
+    ndarray
+        dA/df [dB/Hz], shape of ``frequency``.
+    """
+    f = np.asarray(frequency)
+    check_bound("frequency", f, lower=0.0, units="Hz", where="a_weighting_db_derivative")
+    f_sq = f * f
+    return _DB20 * (4.0 / f
+                    - 2.0 * f / (f_sq + A_WEIGHTING_F1**2)
+                    - f / (f_sq + A_WEIGHTING_F2**2)
+                    - f / (f_sq + A_WEIGHTING_F3**2)
+                    - 2.0 * f / (f_sq + A_WEIGHTING_F4**2))
+
+
+def num_resolved_harmonics(num_times):
+    """Number of fully resolved harmonics of an ``num_times``-point periodic record.
+
+    Bins 1 <= m < num_times/2, i.e. ceil(num_times/2) - 1 = (num_times - 1) // 2; the Nyquist bin
+    of an even record is not counted.
+    """
+    return (int(num_times) - 1) // 2
+
+
+def dft_matrices(num_times, num_bins):
+    """Real DFT matrices and mean-square scales for bins m = 1..num_bins.
+
+    Parameters
+    ----------
+    num_times : int
+        Samples per period N (>= 2).
+    num_bins : int
+        Highest bin, 1 <= num_bins <= N // 2 (N // 2 includes the Nyquist bin when N is even).
+
+    Returns
+    -------
+    cos_matrix, sin_matrix : ndarray, shape (num_bins, num_times)
+        cos(2 pi m j / N) and sin(2 pi m j / N); Re P_m = cos_matrix @ p, Im P_m = -sin_matrix @ p.
+    scale : ndarray, shape (num_bins,)
+        2/N**2 for m < N/2, 1/N**2 for the Nyquist bin m = N/2, so that
+        mean square_m = scale_m * ((cos_matrix @ p)**2 + (sin_matrix @ p)**2).
+
+    Raises
+    ------
+    ValueError
+        If the sizes are out of range.
+    """
+    num_times = int(num_times)
+    num_bins = int(num_bins)
+    if num_times < 2:
+        raise ValueError(f"num_times must be >= 2; got {num_times}")
+    if not 1 <= num_bins <= num_times // 2:
+        raise ValueError(f"num_bins must be in [1, num_times // 2 = {num_times // 2}]; "
+                         f"got {num_bins}")
+    m = np.arange(1, num_bins + 1)
+    j = np.arange(num_times)
+    # Reduce m*j modulo N in integers first so the angles are exact multiples of 2*pi/N.
+    angle = (2.0 * np.pi / num_times) * (np.outer(m, j) % num_times)
+    scale = np.where(2 * m == num_times, 1.0, 2.0) / num_times**2
+    return np.cos(angle), np.sin(angle), scale
+
+
+def harmonic_mean_squares(p, cos_matrix, sin_matrix, scale):
+    """Mean-square pressure of each harmonic of periodic records.
+
+    Parameters
+    ----------
+    p : array_like, shape (..., N)
+        Pressure [Pa] over one period, N uniform samples, no endpoint.
+    cos_matrix, sin_matrix, scale
+        From :func:`dft_matrices` with the same N.
+
+    Returns
+    -------
+    ndarray, shape (..., num_bins)
+        Mean square of harmonics 1..num_bins [Pa**2].
+    """
+    p = np.asarray(p)
+    in_phase = p @ cos_matrix.T
+    quadrature = p @ sin_matrix.T
+    # Products, not abs(), keep this complex-step safe.
+    return scale * (in_phase * in_phase + quadrature * quadrature)
+
+
+def harmonic_mean_squares_jacobian(p, cos_matrix, sin_matrix, scale):
+    """Derivative of :func:`harmonic_mean_squares` with respect to the samples.
+
+    Returns
+    -------
+    ndarray, shape (..., num_bins, N)
+        d ms_m / d p_j [Pa]; each record's block depends only on its own samples.
+    """
+    p = np.asarray(p)
+    in_phase = p @ cos_matrix.T
+    quadrature = p @ sin_matrix.T
+    return (2.0 * scale[:, None]) * (in_phase[..., :, None] * cos_matrix
+                                     + quadrature[..., :, None] * sin_matrix)
+
+
+def harmonic_frequencies(omega, num_blades, num_bins):
+    """Frequencies f_m = m * B * Omega / (2 pi) [Hz] of harmonics 1..num_bins.
+
+    Parameters
+    ----------
+    omega : array_like, shape (...)
+        Rotation rate Omega [rad/s].
+    num_blades : int
+        Blade count B.
+    num_bins : int
+        Number of harmonics.
+
+    Returns
+    -------
+    ndarray, shape (..., num_bins)
+    """
+    omega = np.asarray(omega)
+    return omega[..., None] * (num_blades * np.arange(1, num_bins + 1) / (2.0 * np.pi))
+
+
+def spl_db(mean_square):
+    """Sound pressure level 10 log10((ms + MS_FLOOR) / P_REF**2) [dB] of mean squares [Pa**2]."""
+    return _DB10 * np.log((np.asarray(mean_square) + MS_FLOOR) / P_REF**2)
+
+
+def spl_db_derivative(mean_square):
+    """Derivative d SPL / d ms [dB/Pa**2] of :func:`spl_db`."""
+    return _DB10 / (np.asarray(mean_square) + MS_FLOOR)
+
+
+def a_weighted_level(mean_square, frequency):
+    """A-weighted overall level [dB(A)] of a set of tones.
+
+    L_A = 10 log10( (sum_m 10**(A(f_m)/10) ms_m + MS_FLOOR) / P_REF**2 ), the sum over the last
+    axis.
+
+    Parameters
+    ----------
+    mean_square : array_like, shape (..., M)
+        Mean square of each tone [Pa**2].
+    frequency : array_like, broadcastable to ``mean_square``
+        Tone frequencies [Hz], > 0.
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    weight = 10.0 ** (a_weighting_db(frequency) / 10.0)
+    weighted = np.sum(weight * np.asarray(mean_square), axis=-1)
+    return _DB10 * np.log((weighted + MS_FLOOR) / P_REF**2)
+
+
+def a_weighted_level_partials(mean_square, frequency):
+    """Partials of :func:`a_weighted_level`.
+
+    Returns
+    -------
+    d_level_d_ms : ndarray, shape (..., M)
+        d L_A / d ms_m [dB/Pa**2].
+    d_level_d_frequency : ndarray, shape (..., M)
+        d L_A / d f_m [dB/Hz].
+    """
+    mean_square = np.asarray(mean_square)
+    weight = 10.0 ** (a_weighting_db(frequency) / 10.0)
+    weighted = np.sum(weight * mean_square, axis=-1, keepdims=True)
+    d_level_d_ms = _DB10 * weight / (weighted + MS_FLOOR)
+    # d weight / d f = weight * (ln 10 / 10) * dA/df, and _DB10 * ln10/10 = 1.
+    d_level_d_frequency = (weight * mean_square * a_weighting_db_derivative(frequency)
+                           / (weighted + MS_FLOOR))
+    return d_level_d_ms, d_level_d_frequency
+
+
+__all__ = [
+    "P_REF", "MS_FLOOR", "A_WEIGHTING_F1", "A_WEIGHTING_F2", "A_WEIGHTING_F3", "A_WEIGHTING_F4",
+    "A_WEIGHTING_A1000", "a_weighting_db", "a_weighting_db_derivative", "num_resolved_harmonics",
+    "dft_matrices", "harmonic_mean_squares", "harmonic_mean_squares_jacobian",
+    "harmonic_frequencies", "spl_db", "spl_db_derivative", "a_weighted_level",
+    "a_weighted_level_partials",
+]
