@@ -1,0 +1,236 @@
+"""Tests of the A-weighting and harmonic-analysis kernels against independent references."""
+
+import numpy as np
+import pytest
+
+from propnoise.acoustics.a_weighting import (
+    MS_FLOOR,
+    P_REF,
+    a_weighted_level,
+    a_weighted_level_partials,
+    a_weighting_db,
+    a_weighting_db_derivative,
+    dft_matrices,
+    harmonic_frequencies,
+    harmonic_mean_squares,
+    harmonic_mean_squares_jacobian,
+    num_resolved_harmonics,
+    spl_db,
+    spl_db_derivative,
+)
+from propnoise.errors import InputRangeError
+
+# IEC 61672-1:2013 Table 3, A-weighting [dB] at the base-ten nominal frequencies 10 Hz..20 kHz.
+# The table's values are the closed form evaluated at the exact frequencies 1000*10**(n/10),
+# rounded to 0.1 dB, so the closed form must lie within 0.05 dB of each entry.
+IEC_TABLE3_A_DB = {
+    10: -70.4, 12.5: -63.4, 16: -56.7, 20: -50.5, 25: -44.7, 31.5: -39.4, 40: -34.6,
+    50: -30.2, 63: -26.2, 80: -22.5, 100: -19.1, 125: -16.1, 160: -13.4, 200: -10.9,
+    250: -8.6, 315: -6.6, 400: -4.8, 500: -3.2, 630: -1.9, 800: -0.8, 1000: 0.0,
+    1250: 0.6, 1600: 1.0, 2000: 1.2, 2500: 1.3, 3150: 1.2, 4000: 1.0, 5000: 0.5,
+    6300: -0.1, 8000: -1.1, 10000: -2.5, 12500: -4.3, 16000: -6.6, 20000: -9.3,
+}
+
+
+def _exact_base_ten(nominal):
+    band = np.round(10.0 * np.log10(nominal / 1000.0))
+    return 1000.0 * 10.0 ** (band / 10.0)
+
+
+def test_a_weighting_matches_iec_61672_table_3():
+    nominal = np.array(sorted(IEC_TABLE3_A_DB))
+    expected = np.array([IEC_TABLE3_A_DB[f] for f in nominal])
+    computed = a_weighting_db(_exact_base_ten(nominal))
+    # Half of the table's 0.1 dB rounding step, plus slack for float round-off at the half-way.
+    # (Evaluating at the nominal labels instead is not a valid check: at "31.5 Hz" the weighting
+    # is -39.52 dB, 0.12 dB from the entry, because the entry belongs to 31.62 Hz.)
+    np.testing.assert_allclose(computed, expected, rtol=0.0, atol=0.0501)
+
+
+def test_a_weighting_is_zero_at_1khz_to_iec_tolerance():
+    # IEC 61672-1 Annex E: A1000 normalises the weighting to 0 dB at 1 kHz (to 0.001 dB).
+    assert abs(a_weighting_db(1000.0)) < 1e-3
+
+
+def test_a_weighting_asymptotes():
+    # Well below f1 the weighting rises as f**4 (80 dB/decade); well above f4 it falls as f**-2.
+    low = a_weighting_db(np.array([0.01, 0.1]))
+    assert low[1] - low[0] == pytest.approx(80.0, abs=0.01)
+    high = a_weighting_db(np.array([1e6, 1e7]))
+    assert high[1] - high[0] == pytest.approx(-40.0, abs=0.01)
+
+
+def test_a_weighting_derivative_against_finite_difference():
+    f = np.array([5.0, 20.0, 31.5, 107.0, 500.0, 1000.0, 2500.0, 12000.0, 30000.0])
+    step = 1e-4 * f
+    fd = (a_weighting_db(f + step) - a_weighting_db(f - step)) / (2.0 * step)
+    np.testing.assert_allclose(a_weighting_db_derivative(f), fd, rtol=1e-7, atol=1e-10)
+
+
+def test_a_weighting_complex_step_matches_derivative():
+    f = np.array([12.0, 400.0, 3000.0, 15000.0])
+    h = 1e-30
+    cs = np.imag(a_weighting_db(f + 1j * h)) / h
+    np.testing.assert_allclose(cs, a_weighting_db_derivative(f), rtol=1e-12)
+
+
+def test_a_weighting_peak_is_where_derivative_vanishes():
+    # The weighting's maximum (about +1.3 dB near 2.5 kHz) is where dA/df changes sign.
+    f = np.linspace(2000.0, 3200.0, 1201)
+    d = a_weighting_db_derivative(f)
+    peak = f[np.argmax(a_weighting_db(f))]
+    assert np.all(d[f < peak - 2.0] > 0) and np.all(d[f > peak + 2.0] < 0)
+
+
+@pytest.mark.parametrize("bad", [0.0, -10.0, np.nan])
+def test_a_weighting_rejects_non_positive_frequency(bad):
+    with pytest.raises(InputRangeError, match="frequency"):
+        a_weighting_db(np.array([100.0, bad]))
+    with pytest.raises(InputRangeError, match="frequency"):
+        a_weighting_db_derivative(np.array([bad]))
+
+
+def test_num_resolved_harmonics():
+    # ceil(N/2) - 1: the Nyquist bin of an even record is not a resolved harmonic.
+    assert [num_resolved_harmonics(n) for n in (3, 4, 5, 64, 65)] == [1, 1, 2, 31, 32]
+
+
+def test_dft_matrices_reject_bad_sizes():
+    with pytest.raises(ValueError, match="num_bins"):
+        dft_matrices(8, 5)
+    with pytest.raises(ValueError, match="num_bins"):
+        dft_matrices(8, 0)
+    with pytest.raises(ValueError, match="num_times"):
+        dft_matrices(1, 1)
+
+
+@pytest.mark.parametrize("num_times", [16, 17])
+def test_mean_squares_match_numpy_fft(num_times):
+    # Independent reference: numpy's FFT and the one-sided mean-square convention.
+    rng = np.random.default_rng(1)
+    p = rng.normal(size=(3, 2, num_times))
+    num_bins = num_times // 2
+    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_bins))
+    spectrum = np.fft.rfft(p, axis=-1)[..., 1:num_bins + 1]
+    expected = 2.0 * np.abs(spectrum) ** 2 / num_times**2
+    if num_times % 2 == 0:
+        expected[..., -1] /= 2.0  # Nyquist bin is not doubled
+    np.testing.assert_allclose(ms, expected, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("harmonic, phase", [(1, 0.0), (3, 0.7), (7, -2.1)])
+def test_pure_tone_gives_its_level_and_nothing_else(harmonic, phase):
+    num_times = 32
+    amplitude = 0.37  # Pa
+    j = np.arange(num_times)
+    p = 4.2 + amplitude * np.cos(2.0 * np.pi * harmonic * j / num_times + phase)
+    nh = num_resolved_harmonics(num_times)
+    ms = harmonic_mean_squares(p, *dft_matrices(num_times, nh))
+    spl = spl_db(ms)
+    expected_level = 20.0 * np.log10(amplitude / np.sqrt(2.0) / P_REF)
+    assert spl[harmonic - 1] == pytest.approx(expected_level, abs=1e-9)
+    others = np.delete(spl, harmonic - 1)
+    # Only round-off is left in the other bins: far below the tone, and never -inf/NaN.
+    assert np.all(np.isfinite(others))
+    assert np.all(others < expected_level - 200.0)
+
+
+def test_exactly_zero_harmonic_is_floored_not_minus_infinity():
+    spl = spl_db(np.array([0.0]))
+    assert spl[0] == pytest.approx(10.0 * np.log10(MS_FLOOR / P_REF**2))
+    assert spl[0] == pytest.approx(-146.02, abs=0.01)
+    assert np.isfinite(spl_db_derivative(np.array([0.0]))).all()
+    # Through an exactly zero harmonic the chain-rule derivative is exactly zero, not NaN.
+    cos, sin, scale = dft_matrices(8, 3)
+    zero = np.zeros(8)
+    dspl = (spl_db_derivative(harmonic_mean_squares(zero, cos, sin, scale))[:, None]
+            * harmonic_mean_squares_jacobian(zero, cos, sin, scale))
+    assert np.all(dspl == 0.0)
+    # A harmonic that is zero up to round-off (1e-16 Pa) has a large but bounded derivative:
+    # |dSPL/dp_j| <= 10/ln10 * sqrt(scale/MS_FLOOR), since sqrt(ms)/(ms+floor) <= 1/(2 sqrt(floor)).
+    p = np.cos(2.0 * np.pi * np.arange(8) / 8)  # harmonic 1 only
+    ms = harmonic_mean_squares(p, cos, sin, scale)
+    dspl = spl_db_derivative(ms)[:, None] * harmonic_mean_squares_jacobian(p, cos, sin, scale)
+    bound = 10.0 / np.log(10.0) * np.sqrt(scale / MS_FLOOR)
+    assert np.all(np.isfinite(dspl))
+    assert np.all(np.abs(dspl) <= bound[:, None] * (1 + 1e-12))
+
+
+def test_parseval_without_nyquist_component_resolved_harmonics_suffice():
+    rng = np.random.default_rng(2)
+    num_times = 24
+    j = np.arange(num_times)
+    # Random harmonics 1..11 only (no Nyquist component) plus a mean.
+    p = 3.0 + sum(rng.normal() * np.cos(2 * np.pi * m * j / num_times + rng.uniform(0, 6))
+                  for m in range(1, 12))
+    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_resolved_harmonics(num_times)))
+    assert ms.sum() == pytest.approx(np.mean((p - p.mean()) ** 2), rel=1e-12)
+
+
+@pytest.mark.parametrize("num_times", [20, 21])
+def test_parseval_all_bins_for_arbitrary_signal(num_times):
+    # Including the Nyquist bin (even N), bins 1..N//2 carry the whole fluctuation energy.
+    rng = np.random.default_rng(3)
+    p = rng.normal(size=(4, num_times)) + 10.0
+    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_times // 2))
+    np.testing.assert_allclose(ms.sum(axis=-1), np.mean((p - p.mean(-1, keepdims=True)) ** 2,
+                                                         axis=-1), rtol=1e-12)
+
+
+def test_mean_square_jacobian_against_complex_step():
+    rng = np.random.default_rng(4)
+    num_times = 10
+    p = rng.normal(size=(2, num_times))
+    mats = dft_matrices(num_times, num_times // 2)
+    jac = harmonic_mean_squares_jacobian(p, *mats)
+    h = 1e-30
+    for j in range(num_times):
+        dp = np.zeros(num_times, dtype=complex)
+        dp[j] = 1j * h
+        cs = np.imag(harmonic_mean_squares(p + dp, *mats)) / h
+        np.testing.assert_allclose(jac[..., j], cs, rtol=1e-12, atol=1e-14)
+
+
+def test_harmonic_frequencies_are_multiples_of_bpf():
+    omega = np.array([100.0, 2.0 * np.pi * 50.0])
+    f = harmonic_frequencies(omega, 3, 4)
+    np.testing.assert_allclose(f[1], [150.0, 300.0, 450.0, 600.0])
+    np.testing.assert_allclose(f[0], 300.0 / (2 * np.pi) * np.arange(1, 5))
+
+
+def test_a_weighted_level_of_1khz_tone_equals_unweighted_level():
+    amplitude = 2.0  # Pa
+    ms = np.array([amplitude**2 / 2.0])
+    level = a_weighted_level(ms, np.array([1000.0]))
+    assert level == pytest.approx(20.0 * np.log10(amplitude / np.sqrt(2) / P_REF), abs=1e-3)
+
+
+def test_a_weighted_level_of_two_tones_uses_table_values():
+    # 94 dB at 100 Hz and 80 dB at 1 kHz: dB(A) = 10 log10(10**((94 - 19.1)/10) + 10**8), using
+    # the IEC table value at 100 Hz (closed form at exactly 100 Hz is within 0.05 dB of it).
+    ms = P_REF**2 * np.array([10 ** 9.4, 10 ** 8.0])
+    level = a_weighted_level(ms, np.array([100.0, 1000.0]))
+    expected = 10.0 * np.log10(10 ** ((94.0 - 19.1) / 10.0) + 10 ** 8.0)
+    assert level == pytest.approx(expected, abs=0.05)
+
+
+def test_a_weighted_level_partials_against_complex_step():
+    rng = np.random.default_rng(5)
+    ms = rng.uniform(0.1, 2.0, size=(2, 5))
+    f = rng.uniform(30.0, 8000.0, size=(2, 5))
+    d_ms, d_f = a_weighted_level_partials(ms, f)
+    h = 1e-30
+    for m in range(5):
+        e = np.zeros(5)
+        e[m] = h
+        np.testing.assert_allclose(np.imag(a_weighted_level(ms + 1j * e, f)) / h, d_ms[:, m],
+                                   rtol=1e-12)
+        np.testing.assert_allclose(np.imag(a_weighted_level(ms, f + 1j * e)) / h, d_f[:, m],
+                                   rtol=1e-10)
+
+
+def test_a_weighted_level_of_silence_is_floored_and_finite():
+    level = a_weighted_level(np.zeros(4), np.array([10.0, 20.0, 30.0, 40.0]))
+    assert level == pytest.approx(-146.02, abs=0.01)
+    d_ms, d_f = a_weighted_level_partials(np.zeros(4), np.array([10.0, 20.0, 30.0, 40.0]))
+    assert np.all(np.isfinite(d_ms)) and np.all(d_f == 0.0)
