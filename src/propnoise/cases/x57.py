@@ -1,0 +1,250 @@
+"""The X-57 Maxwell cruise-propeller study: efficiency versus sideline OASPL.
+
+Facts of the case come from Table 1-3 of the reference paper (the X-57 cruise propeller, as
+set up by Hwang and Ning): altitude 10 m, cruise speed 77.2 m/s, rotation rate 236 rad/s,
+diameter 1.5 m, hub diameter 0.3 m, MH117 airfoil, 3 blades; 15 radial stations; the observer
+is in the rotor plane 10 m from the hub and moves with the aircraft; thrust 700 N. The starting
+blade has a 10 cm chord and a twist falling linearly from 65 deg at the hub to 25 deg at the tip.
+
+Case 1 maximizes efficiency with respect to 15 chords (1-50 cm) and 15 twists (20-90 deg)
+subject to thrust = 700 N and, optionally, OASPL - OASPL_ref = delta (equality). Case 2 adds the
+diameter (0.75 m to ``diameter_max``) and the rotation rate. The paper leaves the rotation rate
+unbounded; here it is kept subsonic by a tip helical Mach constraint (<= 0.9) and, so the
+optimizer's line search can never step into transonic tips where the section model is invalid,
+by a hard upper bound that puts the tip at Mach 0.97 at the largest allowed diameter.
+"""
+
+import numpy as np
+import openmdao.api as om
+
+# --- Table 1 of the paper ---------------------------------------------------------------
+ALTITUDE_M = 10.0
+FLIGHT_SPEED_M_S = 77.2
+OMEGA_RAD_S = 236.0
+DIAMETER_M = 1.5
+HUB_DIAMETER_M = 0.3
+AIRFOIL_NAME = "mh117"
+NUM_BLADES = 3
+NUM_RADIAL = 15
+# --- Tables 2 and 3 ---------------------------------------------------------------------
+THRUST_N = 700.0
+OBSERVER_DISTANCE_M = 10.0
+CHORD_BOUNDS_M = (0.01, 0.50)
+TWIST_BOUNDS_DEG = (20.0, 90.0)
+DIAMETER_MIN_M = 0.75
+DIAMETER_MAX_M = 2.25
+# --- starting design (Hwang & Ning's starting blade) ---------------------------------------
+INITIAL_CHORD_M = 0.10
+INITIAL_TWIST_HUB_DEG = 65.0
+INITIAL_TWIST_TIP_DEG = 25.0
+# --- our choices (not in the paper) -----------------------------------------------------------
+TIP_MACH_MAX = 0.9
+TIP_MACH_HARD_LIMIT = 0.97
+OMEGA_MIN_RAD_S = 50.0
+NUM_TIMES = 64
+
+OPTIMIZERS = ("SLSQP", "SNOPT", "IPOPT")
+
+_AIRFOIL_CACHE = {}
+
+
+def default_airfoil():
+    """The MH117 section model of the paper (loaded once per process)."""
+    if AIRFOIL_NAME not in _AIRFOIL_CACHE:
+        from propnoise.airfoils import load_airfoil
+
+        _AIRFOIL_CACHE[AIRFOIL_NAME] = load_airfoil(AIRFOIL_NAME)
+    return _AIRFOIL_CACHE[AIRFOIL_NAME]
+
+
+def atmosphere_at_altitude(altitude=ALTITUDE_M):
+    """ISA density, speed of sound and viscosity at ``altitude`` (floats)."""
+    from propnoise.atmosphere import isa_troposphere
+
+    out = isa_troposphere(np.atleast_1d(float(altitude)))
+    if isinstance(out, dict):
+        rho, c0, mu = out["rho"], out["c0"], out["mu"]
+    else:
+        rho, c0, mu = out[0], out[1], out[2]
+    return float(np.ravel(rho)[0]), float(np.ravel(c0)[0]), float(np.ravel(mu)[0])
+
+
+def actuator_disk_efficiency(thrust, v, rho, diameter):
+    """Ideal (Froude) propulsive efficiency of a disk of the given diameter.
+
+    ``eta = 2 / (1 + sqrt(1 + T / (0.5 rho v**2 A)))`` with ``A = pi D**2 / 4`` (momentum
+    theory; Glauert, *The Elements of Aerofoil and Airscrew Theory*). No real propeller with
+    that thrust, speed and diameter can exceed it: 97.4% at D = 1.5 m and 98.8% at D = 2.25 m
+    for 700 N at 77.2 m/s and ISA 10 m.
+    """
+    area = np.pi * np.asarray(diameter) ** 2 / 4.0
+    ct = np.asarray(thrust) / (0.5 * rho * v**2 * area)
+    return 2.0 / (1.0 + np.sqrt(1.0 + ct))
+
+
+def initial_design(num_radial=NUM_RADIAL):
+    """Starting blade of the paper: 10 cm chord, twist 65 deg (hub) to 25 deg (tip), linear."""
+    return {
+        "chord": np.full(num_radial, INITIAL_CHORD_M),
+        "theta": np.deg2rad(np.linspace(INITIAL_TWIST_HUB_DEG, INITIAL_TWIST_TIP_DEG, num_radial)),
+        "diameter": DIAMETER_M,
+        "omega": OMEGA_RAD_S,
+    }
+
+
+def omega_upper_bound(diameter_max, c0=None):
+    """Largest rotation rate allowed: tip helical Mach TIP_MACH_HARD_LIMIT at ``diameter_max``."""
+    if c0 is None:
+        c0 = atmosphere_at_altitude()[1]
+    w_tip = np.sqrt((TIP_MACH_HARD_LIMIT * c0) ** 2 - FLIGHT_SPEED_M_S**2)
+    return float(w_tip / (0.5 * diameter_max))
+
+
+def _make_driver(optimizer, maxiter, tol):
+    name = str(optimizer).upper()
+    if name not in OPTIMIZERS:
+        raise ValueError(f"unknown optimizer {optimizer!r}; choose one of {', '.join(OPTIMIZERS)}")
+    if name == "SLSQP":
+        driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=False)
+        return driver
+    try:
+        import pyoptsparse  # noqa: F401
+    except ImportError as exc:
+        raise ImportError(
+            f"optimizer {name!r} needs pyoptsparse, which is not importable here ({exc}). "
+            "Install pyoptsparse (with SNOPT or IPOPT built in) or use --optimizer SLSQP."
+        ) from exc
+    driver = om.pyOptSparseDriver(optimizer=name, print_results=False)
+    if name == "SNOPT":
+        driver.opt_settings["Major iterations limit"] = maxiter
+        driver.opt_settings["Major optimality tolerance"] = tol
+        driver.opt_settings["Major feasibility tolerance"] = 1e-8
+    else:
+        driver.opt_settings["max_iter"] = maxiter
+        driver.opt_settings["tol"] = tol
+        driver.opt_settings["print_level"] = 0
+    return driver
+
+
+def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQP",
+                 diameter_max=DIAMETER_MAX_M, *, airfoil=None, area_coefficient=None,
+                 num_radial=NUM_RADIAL, num_times=NUM_TIMES, maxiter=150, tol=1e-6,
+                 recorder_path=None, design=None):
+    """Build and set up the X-57 optimization problem.
+
+    Parameters
+    ----------
+    case : {1, 2}
+        1: chord and twist are the design variables. 2: also diameter and rotation rate.
+    delta_oaspl_db : float or None
+        Equality constraint ``oaspl - oaspl_ref_db = delta_oaspl_db`` (dB); None leaves
+        OASPL unconstrained (the sweep's first point).
+    oaspl_ref_db : float or None
+        Reference OASPL (dB), normally the unconstrained optimum's. Required with a delta.
+    optimizer : {"SLSQP", "SNOPT", "IPOPT"}
+        SLSQP through ``ScipyOptimizeDriver``; SNOPT/IPOPT through ``pyOptSparseDriver``
+        (raises ImportError with advice when pyoptsparse is missing).
+    diameter_max : float
+        Upper bound of the diameter in case 2, m (2.25 in the paper; 3.0 for its variant).
+    airfoil : object or None
+        Section model; None loads MH117. Tests pass a fast analytic airfoil.
+    area_coefficient : float or None
+        Section area / chord**2; None takes ``airfoil.area_coefficient``.
+    num_radial, num_times : int
+        Radial stations (15 in the paper) and observer time samples per blade passage.
+    maxiter, tol : int, float
+        Optimizer iteration limit and tolerance.
+    recorder_path : str or None
+        When given, the driver's history goes to an ``om.SqliteRecorder`` there.
+    design : dict or None
+        Starting design (keys chord [m], theta [rad], diameter [m], omega [rad/s]); None uses
+        :func:`initial_design`.
+
+    Returns
+    -------
+    om.Problem
+        Set up, with the starting design and operating condition set; call ``run_driver()``.
+    """
+    from propnoise.propeller import PropellerNoiseGroup
+
+    if case not in (1, 2):
+        raise ValueError(f"case must be 1 or 2; got {case!r}")
+    if delta_oaspl_db is not None and oaspl_ref_db is None:
+        raise ValueError("delta_oaspl_db needs oaspl_ref_db (the reference OASPL, dB)")
+    if not DIAMETER_MIN_M < diameter_max:
+        raise ValueError(f"diameter_max must be > {DIAMETER_MIN_M} m; got {diameter_max}")
+    driver = _make_driver(optimizer, maxiter, tol)
+    if airfoil is None:
+        airfoil = default_airfoil()
+
+    prob = om.Problem(reports=False)
+    model = prob.model
+    model.add_subsystem(
+        "propeller",
+        PropellerNoiseGroup(num_nodes=1, num_radial=num_radial, num_blades=NUM_BLADES,
+                            airfoil=airfoil, area_coefficient=area_coefficient,
+                            num_observers=1, num_times=num_times, observer_motion="with_hub"),
+        promotes=["*"])
+
+    # Scaling: chord in 10 cm units, twist in radians, omega in units of the cruise value, so
+    # every scaled design variable is O(1); the objective is the efficiency in percent; thrust
+    # is scaled by its target, and OASPL is measured in dB from the reference, so that SLSQP's
+    # (absolute) tolerances mean the same thing at every point of the sweep.
+    model.add_design_var("chord", lower=CHORD_BOUNDS_M[0], upper=CHORD_BOUNDS_M[1], ref=0.1,
+                         units="m")
+    model.add_design_var("theta", lower=np.deg2rad(TWIST_BOUNDS_DEG[0]),
+                         upper=np.deg2rad(TWIST_BOUNDS_DEG[1]), ref=1.0, units="rad")
+    if case == 2:
+        model.add_design_var("diameter", lower=DIAMETER_MIN_M, upper=diameter_max, ref=1.0,
+                             units="m")
+        c0 = atmosphere_at_altitude()[1]
+        model.add_design_var("omega", lower=OMEGA_MIN_RAD_S,
+                             upper=omega_upper_bound(diameter_max, c0), ref=OMEGA_RAD_S,
+                             units="rad/s")
+        model.add_constraint("tip_mach", upper=TIP_MACH_MAX, ref=1.0)
+    model.add_objective("efficiency", ref=-0.01)
+    model.add_constraint("thrust", equals=THRUST_N, ref=THRUST_N, units="N")
+    if delta_oaspl_db is not None:
+        model.add_constraint("oaspl", equals=float(oaspl_ref_db) + float(delta_oaspl_db),
+                             ref0=float(oaspl_ref_db), ref=float(oaspl_ref_db) + 1.0,
+                             units="dB")
+
+    prob.driver = driver
+    if recorder_path is not None:
+        rec = om.SqliteRecorder(str(recorder_path), record_viewer_data=False)
+        driver.add_recorder(rec)
+        driver.recording_options["includes"] = ["*"]
+        driver.recording_options["record_desvars"] = True
+        driver.recording_options["record_objectives"] = True
+        driver.recording_options["record_constraints"] = True
+
+    prob.setup(mode="rev")
+
+    prob.set_val("altitude", ALTITUDE_M, units="m")
+    prob.set_val("v", FLIGHT_SPEED_M_S, units="m/s")
+    prob.set_val("hub_diameter", HUB_DIAMETER_M, units="m")
+    prob.set_val("observer_position", np.array([[[0.0, 0.0, -OBSERVER_DISTANCE_M]]]), units="m")
+    set_design(prob, initial_design(num_radial) if design is None else design)
+    return prob
+
+
+def set_design(prob, design):
+    """Set chord [m], theta [rad], diameter [m] and omega [rad/s] from a dict (missing keys kept)."""
+    if "chord" in design:
+        prob.set_val("chord", np.reshape(design["chord"], (1, -1)), units="m")
+    if "theta" in design:
+        prob.set_val("theta", np.reshape(design["theta"], (1, -1)), units="rad")
+    if "diameter" in design:
+        prob.set_val("diameter", float(np.ravel(design["diameter"])[0]), units="m")
+    if "omega" in design:
+        prob.set_val("omega", float(np.ravel(design["omega"])[0]), units="rad/s")
+
+
+def get_design(prob):
+    """The current design as a dict of plain floats/arrays (see :func:`set_design`)."""
+    return {
+        "chord": np.array(prob.get_val("chord", units="m")[0]),
+        "theta": np.array(prob.get_val("theta", units="rad")[0]),
+        "diameter": float(prob.get_val("diameter", units="m")[0]),
+        "omega": float(prob.get_val("omega", units="rad/s")[0]),
+    }

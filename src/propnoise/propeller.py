@@ -1,0 +1,286 @@
+"""The coupled propeller model: atmosphere, blade mesh, BEMT and compact-F1A tonal noise.
+
+:class:`PropellerNoiseGroup` is the group to add to a larger model (an aircraft, a mission,
+a trade study). It owns no physics of its own beyond two tiny geometric components defined
+here (the diameter-to-radii conversion and the tip helical Mach number); everything else is
+delegated to :mod:`propnoise.atmosphere`, :mod:`propnoise.bemt` and :mod:`propnoise.acoustics`.
+
+Data flow (one operating point per node)::
+
+    altitude ──► ISAAtmosphereComp ──► rho, c0, mu ─────────────┐
+    diameter, hub_diameter ──► RotorRadiiComp ──► Rhub, Rtip ──► MeshComp ──► radii, dradii
+    chord, theta, v, omega, radii, ... ──► BEMTGroup ──► Np, Tp, thrust, power, efficiency
+    Np, Tp, chord, radii, omega, v, observer_position ──► F1AGroup ──► p(t), oaspl
+    v, omega, Rtip, c0 ──► TipMachComp ──► tip_mach
+"""
+
+import numpy as np
+import openmdao.api as om
+
+from propnoise.errors import check_positive_option
+
+
+class RotorRadiiComp(om.ExplicitComponent):
+    """Hub and tip radius from the rotor and hub diameters.
+
+    The rotor is parameterised by its *diameter* (so it can be a design variable) and its
+    *hub diameter* as a separate input. Keeping the hub an independent input, instead of a fixed
+    hub-to-tip ratio, reflects how a propeller is installed: the spinner/hub is sized by the
+    motor and nacelle, not by the blade length (the X-57 cruise propeller keeps a 0.3 m hub
+    whatever the blade). A user who prefers a fixed ratio connects ``hub_diameter`` to
+    ``ratio * diameter`` upstream.
+
+    Options
+    -------
+    num_nodes : int
+        Number of operating points.
+
+    Inputs
+    ------
+    diameter : (num_nodes,) m
+        Rotor (tip) diameter.
+    hub_diameter : (num_nodes,) m
+        Hub diameter, where the blade begins.
+
+    Outputs
+    -------
+    Rhub : (num_nodes,) m
+        Hub radius.
+    Rtip : (num_nodes,) m
+        Tip radius.
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", default=1, types=int)
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        check_positive_option("num_nodes", nn)
+        self.add_input("diameter", val=np.full(nn, 1.5), units="m")
+        self.add_input("hub_diameter", val=np.full(nn, 0.3), units="m")
+        self.add_output("Rhub", val=np.full(nn, 0.15), units="m")
+        self.add_output("Rtip", val=np.full(nn, 0.75), units="m")
+        ar = np.arange(nn)
+        # The map is linear: constant partials, declared once here.
+        self.declare_partials("Rtip", "diameter", rows=ar, cols=ar, val=0.5)
+        self.declare_partials("Rhub", "hub_diameter", rows=ar, cols=ar, val=0.5)
+
+    def compute(self, inputs, outputs):
+        outputs["Rtip"] = 0.5 * inputs["diameter"]
+        outputs["Rhub"] = 0.5 * inputs["hub_diameter"]
+
+
+def tip_helical_mach(v, omega, Rtip, c0):
+    """Helical Mach number of the blade tip, ``sqrt(v**2 + (omega*Rtip)**2) / c0``.
+
+    Returns the Mach number and its partial derivatives with respect to each argument
+    (all arrays of the broadcast shape).
+    """
+    w = np.sqrt(v**2 + (omega * Rtip) ** 2)
+    mach = w / c0
+    dm_dv = v / (w * c0)
+    dm_domega = omega * Rtip**2 / (w * c0)
+    dm_dRtip = omega**2 * Rtip / (w * c0)
+    dm_dc0 = -mach / c0
+    return mach, dm_dv, dm_domega, dm_dRtip, dm_dc0
+
+
+class TipMachComp(om.ExplicitComponent):
+    """Tip helical Mach number (kept below about 0.9 when rotation rate is a design variable).
+
+    Options
+    -------
+    num_nodes : int
+        Number of operating points.
+
+    Inputs
+    ------
+    v : (num_nodes,) m/s
+        Flight speed along the rotation axis.
+    omega : (num_nodes,) rad/s
+        Rotation rate.
+    Rtip : (num_nodes,) m
+        Tip radius.
+    c0 : (num_nodes,) m/s
+        Speed of sound.
+
+    Outputs
+    -------
+    tip_mach : (num_nodes,)
+        ``sqrt(v**2 + (omega*Rtip)**2) / c0`` (induced velocities neglected).
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", default=1, types=int)
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        check_positive_option("num_nodes", nn)
+        self.add_input("v", val=np.zeros(nn), units="m/s")
+        self.add_input("omega", val=np.ones(nn), units="rad/s")
+        self.add_input("Rtip", val=np.ones(nn), units="m")
+        self.add_input("c0", val=np.full(nn, 340.0), units="m/s")
+        self.add_output("tip_mach", val=np.zeros(nn))
+        ar = np.arange(nn)
+        self.declare_partials("tip_mach", ["v", "omega", "Rtip", "c0"], rows=ar, cols=ar)
+
+    def compute(self, inputs, outputs):
+        outputs["tip_mach"] = tip_helical_mach(inputs["v"], inputs["omega"], inputs["Rtip"],
+                                               inputs["c0"])[0]
+
+    def compute_partials(self, inputs, partials):
+        _, dv, domega, dR, dc0 = tip_helical_mach(inputs["v"], inputs["omega"], inputs["Rtip"],
+                                                  inputs["c0"])
+        partials["tip_mach", "v"] = dv
+        partials["tip_mach", "omega"] = domega
+        partials["tip_mach", "Rtip"] = dR
+        partials["tip_mach", "c0"] = dc0
+
+
+class PropellerNoiseGroup(om.Group):
+    """Propeller aerodynamics (BEMT) and tonal noise (compact F1A) at one or more operating points.
+
+    Add it to any model and connect (or promote) its inputs; every input and output carries
+    units, so OpenMDAO converts on connection.
+
+    Options
+    -------
+    num_nodes : int
+        Number of operating points (all arrays below lead with this axis).
+    num_radial : int
+        Number of radial blade elements (cell-centred, uniform from hub to tip).
+    num_blades : int
+        Blade count B.
+    airfoil : object
+        Section model with ``evaluate(alpha, Re, Mach)`` (see
+        :mod:`propnoise.airfoils.protocol`), e.g. ``propnoise.airfoils.load_airfoil("mh117")``.
+    area_coefficient : float or None
+        Blade cross-sectional area divided by chord squared (drives thickness noise). None
+        takes ``airfoil.area_coefficient``.
+    num_observers : int
+        Number of acoustic observers.
+    num_times : int
+        Observer time samples per blade passage used for the pressure history and OASPL.
+    observer_motion : str
+        ``"with_hub"`` (observer moves with the aircraft) or ``"stationary"``, passed to
+        :class:`propnoise.acoustics.F1AGroup`.
+
+    Inputs (promoted)
+    -----------------
+    altitude : (num_nodes,) m
+        Geometric altitude (ISA troposphere gives rho, c0, mu).
+    v : (num_nodes,) m/s
+        Flight speed along the rotation axis.
+    omega : (num_nodes,) rad/s
+        Rotation rate.
+    diameter : (num_nodes,) m
+        Rotor diameter (tip radius = diameter / 2).
+    hub_diameter : (num_nodes,) m
+        Hub diameter (where the blade starts).
+    chord : (num_nodes, num_radial) m
+        Blade chord at each element centre.
+    theta : (num_nodes, num_radial) rad
+        Blade twist (pitch) at each element centre, from the rotor plane.
+    observer_position : (num_nodes, num_observers, 3) m
+        Observer positions at t = 0 in the hub frame (x along the flight/thrust direction).
+
+    Outputs (promoted)
+    ------------------
+    rho : (num_nodes,) kg/m**3, c0 : (num_nodes,) m/s, mu : (num_nodes,) Pa*s
+        Air density, speed of sound, dynamic viscosity.
+    Rhub, Rtip : (num_nodes,) m
+        Hub and tip radius.
+    radii, dradii : (num_nodes, num_radial) m
+        Element centres and widths.
+    phi, alpha : (num_nodes, num_radial) rad
+        Inflow angle and angle of attack.
+    cl, cd : (num_nodes, num_radial)
+        Section lift and drag coefficients.
+    Np, Tp : (num_nodes, num_radial) N/m
+        Normal (thrust-axis, + propulsive) and tangential (rotor-plane, + opposing rotation)
+        load per unit span per blade.
+    thrust : (num_nodes,) N, torque : (num_nodes,) N*m, power : (num_nodes,) W
+        Rotor totals.
+    efficiency : (num_nodes,)
+        Propulsive efficiency ``thrust * v / power``.
+    tip_mach : (num_nodes,)
+        Tip helical Mach number.
+    t : (num_nodes, num_observers, num_times) s
+        Observer times.
+    p_thickness, p_loading, p : (num_nodes, num_observers, num_times) Pa
+        Acoustic pressure: thickness (monopole), loading (dipole) and total.
+    oaspl : (num_nodes, num_observers) dB
+        Overall sound pressure level (re 20 uPa).
+    spl_harmonics : (num_nodes, num_observers, num_harmonics) dB and oaspl_a : dB(A)
+        When the acoustics group provides them.
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", default=1, types=int)
+        self.options.declare("num_radial", default=15, types=int)
+        self.options.declare("num_blades", default=3, types=int)
+        self.options.declare("airfoil", recordable=False,
+                             desc="section model with evaluate(alpha, Re, Mach)")
+        self.options.declare("area_coefficient", default=None, types=(float, int), allow_none=True,
+                             desc="blade section area / chord**2; None uses airfoil.area_coefficient")
+        self.options.declare("num_observers", default=1, types=int)
+        self.options.declare("num_times", default=64, types=int)
+        self.options.declare("observer_motion", default="with_hub", types=str)
+
+    def setup(self):
+        # Imported here so that `import propnoise` stays light and so this module can be read
+        # without the discipline packages.
+        from propnoise.acoustics import F1AGroup
+        from propnoise.atmosphere import ISAAtmosphereComp
+        from propnoise.bemt import BEMTGroup, MeshComp
+
+        opt = self.options
+        for name in ("num_nodes", "num_radial", "num_blades", "num_observers", "num_times"):
+            check_positive_option(name, opt[name])
+        airfoil = opt["airfoil"]
+        if airfoil is None or not hasattr(airfoil, "evaluate"):
+            raise ValueError("option 'airfoil' must be an object with evaluate(alpha, Re, Mach); "
+                             f"got {airfoil!r}")
+        area_coefficient = opt["area_coefficient"]
+        if area_coefficient is None:
+            area_coefficient = getattr(airfoil, "area_coefficient", None)
+            if area_coefficient is None:
+                raise ValueError("option 'area_coefficient' is None and the airfoil has no "
+                                 "'area_coefficient' attribute; pass area_coefficient=<float>")
+        check_positive_option("area_coefficient", float(area_coefficient))
+
+        nn, nr = opt["num_nodes"], opt["num_radial"]
+        nobs = opt["num_observers"]
+
+        self.add_subsystem("atmosphere", ISAAtmosphereComp(num_nodes=nn),
+                           promotes_inputs=["altitude"], promotes_outputs=["rho", "c0", "mu"])
+        self.add_subsystem("rotor_radii", RotorRadiiComp(num_nodes=nn),
+                           promotes_inputs=["diameter", "hub_diameter"],
+                           promotes_outputs=["Rhub", "Rtip"])
+        self.add_subsystem("mesh", MeshComp(num_nodes=nn, num_radial=nr),
+                           promotes_inputs=["Rhub", "Rtip"], promotes_outputs=["radii", "dradii"])
+        self.add_subsystem("bemt", BEMTGroup(num_nodes=nn, num_radial=nr,
+                                             num_blades=opt["num_blades"], airfoil=airfoil),
+                           promotes=["*"])
+        self.add_subsystem("acoustics",
+                           F1AGroup(num_nodes=nn, num_radial=nr, num_blades=opt["num_blades"],
+                                    num_observers=nobs, num_times=opt["num_times"],
+                                    observer_motion=opt["observer_motion"],
+                                    area_coefficient=float(area_coefficient)),
+                           promotes=["*"])
+        self.add_subsystem("tip_mach_comp", TipMachComp(num_nodes=nn),
+                           promotes_inputs=["v", "omega", "Rtip", "c0"],
+                           promotes_outputs=["tip_mach"])
+
+        # One source per promoted input, with units, so that the group can be used standalone
+        # (an automatic IVC is created) and so every target agrees on the units.
+        self.set_input_defaults("altitude", np.zeros(nn), units="m")
+        self.set_input_defaults("v", np.zeros(nn), units="m/s")
+        self.set_input_defaults("omega", np.full(nn, 200.0), units="rad/s")
+        self.set_input_defaults("diameter", np.full(nn, 1.5), units="m")
+        self.set_input_defaults("hub_diameter", np.full(nn, 0.3), units="m")
+        self.set_input_defaults("chord", np.full((nn, nr), 0.1), units="m")
+        self.set_input_defaults("theta", np.full((nn, nr), np.deg2rad(45.0)), units="rad")
+        default_obs = np.zeros((nn, nobs, 3))
+        default_obs[:, :, 2] = -10.0
+        self.set_input_defaults("observer_position", default_obs, units="m")
