@@ -228,12 +228,6 @@ class PropellerNoiseGroup(om.Group):
         self.options.declare("observer_motion", default="with_hub", types=str)
 
     def setup(self):
-        # Imported here so that `import propnoise` stays light and so this module can be read
-        # without the discipline packages.
-        from propnoise.acoustics import F1AGroup
-        from propnoise.atmosphere import ISAAtmosphereComp
-        from propnoise.bemt import BEMTGroup, MeshComp
-
         opt = self.options
         for name in ("num_nodes", "num_radial", "num_blades", "num_observers", "num_times"):
             check_positive_option(name, opt[name])
@@ -248,6 +242,12 @@ class PropellerNoiseGroup(om.Group):
                 raise ValueError("option 'area_coefficient' is None and the airfoil has no "
                                  "'area_coefficient' attribute; pass area_coefficient=<float>")
         check_positive_option("area_coefficient", float(area_coefficient))
+
+        # Imported here so that `import propnoise` stays light and so this module can be read
+        # without the discipline packages.
+        from propnoise.acoustics import F1AGroup
+        from propnoise.atmosphere import ISAAtmosphereComp
+        from propnoise.bemt import BEMTGroup, MeshComp
 
         nn, nr = opt["num_nodes"], opt["num_radial"]
         nobs = opt["num_observers"]

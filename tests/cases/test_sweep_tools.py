@@ -1,0 +1,108 @@
+"""Sweep bookkeeping and case facts that do not need an optimization run."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from propnoise.cases import sweep, x57
+
+
+def test_targets_are_evenly_spaced_from_zero():
+    assert sweep.sweep_targets(11, -1.0) == pytest.approx(np.linspace(0, -1, 11))
+    assert sweep.sweep_targets(1, -5.0) == [0.0]
+    with pytest.raises(ValueError, match="points"):
+        sweep.sweep_targets(0, -1.0)
+
+
+def test_default_output_dirs():
+    assert str(sweep.default_output_dir(1)) == os.path.join("results", "x57_case1")
+    assert str(sweep.default_output_dir(2)) == os.path.join("results", "x57_case2")
+    assert str(sweep.default_output_dir(2, 3.0)) == os.path.join("results", "x57_case2_dmax3")
+
+
+def test_atomic_json_write_replaces_and_leaves_no_temporaries(tmp_path):
+    path = tmp_path / "sub" / "results.json"
+    sweep.write_json_atomic(path, {"a": [1.0, 2.0]})
+    sweep.write_json_atomic(path, {"a": [3.0]})
+    assert json.loads(path.read_text()) == {"a": [3.0]}
+    assert sorted(p.name for p in path.parent.iterdir()) == ["results.json"]
+    # NaN is not JSON: the writer refuses it and keeps the previous file intact.
+    with pytest.raises(ValueError):
+        sweep.write_json_atomic(path, {"a": float("nan")})
+    assert json.loads(path.read_text()) == {"a": [3.0]}
+    assert sorted(p.name for p in path.parent.iterdir()) == ["results.json"]
+
+
+def test_unknown_optimizer_is_a_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="unknown optimizer 'COBYLA'.*SLSQP"):
+        x57.make_problem(optimizer="COBYLA")
+    with pytest.raises(ValueError, match="unknown optimizer"):
+        sweep.run_sweep(1, points=2, output_dir=tmp_path / "x", optimizer="nope", stream=False)
+    assert not (tmp_path / "x").exists()
+
+
+def test_missing_pyoptsparse_message():
+    try:
+        import pyoptsparse  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="pyoptsparse.*--optimizer SLSQP"):
+            x57.make_problem(optimizer="SNOPT")
+        assert sweep.main(["--optimizer", "IPOPT", "--points", "1"], case=1) == 2
+    else:
+        pytest.skip("pyoptsparse is installed")
+
+
+def test_delta_needs_reference():
+    with pytest.raises(ValueError, match="oaspl_ref_db"):
+        x57.make_problem(delta_oaspl_db=-0.5)
+    with pytest.raises(ValueError, match="case"):
+        x57.make_problem(case=3)
+
+
+def test_actuator_disk_limit_matches_momentum_theory():
+    """Closed form vs. solving the momentum balance T = 2 rho A (v + w) w for the induced w."""
+    rho, v, thrust = 1.2238, 77.2, 700.0
+    for diameter in (1.5, 2.25, 3.0):
+        area = np.pi * diameter**2 / 4
+        # quadratic in w: 2 rho A w^2 + 2 rho A v w - T = 0
+        w = (-2 * rho * area * v + np.sqrt((2 * rho * area * v) ** 2 + 8 * rho * area * thrust)) / (
+            4 * rho * area)
+        eta_momentum = thrust * v / (thrust * (v + w))
+        assert x57.actuator_disk_efficiency(thrust, v, rho, diameter) == pytest.approx(
+            eta_momentum, rel=1e-12)
+    # The numbers quoted in the README (ISA 10 m density).
+    assert x57.actuator_disk_efficiency(thrust, v, rho, 1.5) == pytest.approx(0.974, abs=5e-4)
+    assert x57.actuator_disk_efficiency(thrust, v, rho, 2.25) == pytest.approx(0.988, abs=5e-4)
+
+
+def test_omega_bound_keeps_tip_below_hard_mach_limit():
+    c0 = 340.26
+    omega = x57.omega_upper_bound(2.25, c0)
+    mach = np.hypot(x57.FLIGHT_SPEED_M_S, omega * 1.125) / c0
+    assert mach == pytest.approx(x57.TIP_MACH_HARD_LIMIT, rel=1e-12)
+    assert omega > x57.OMEGA_RAD_S  # the cruise rate must stay feasible
+
+
+def test_resume_refuses_mismatched_targets(tmp_path):
+    data = {"case": 1, "oaspl_ref_db": 90.0,
+            "points": [{"delta_target_db": 0.0}, {"delta_target_db": -0.5}]}
+    sweep.write_json_atomic(tmp_path / "results.json", data)
+    with pytest.raises(ValueError, match="same --points"):
+        sweep.run_sweep(1, points=4, final_delta=-1.0, output_dir=tmp_path, resume=True,
+                        stream=False)
+    with pytest.raises(ValueError, match="case 1, not case 2"):
+        sweep.run_sweep(2, points=3, final_delta=-1.0, output_dir=tmp_path, resume=True,
+                        stream=False)
+
+
+def test_progress_line_and_bar():
+    rec = {"delta_target_db": -0.2, "delta_oaspl_db": -0.19999, "efficiency": 0.93123,
+           "iterations": 12, "wall_s": 3.4, "success": True, "message": ""}
+    line = sweep.format_point(2, 11, rec)
+    for piece in ("3/11", "-0.200", "0.93123", "12", "3.4 s", "ok"):
+        assert piece in line
+    bar = sweep.progress_bar(3, 11, 30.0, width=11)
+    assert bar.startswith("[###........] 3/11")
+    assert "eta   80.0 s" in bar
