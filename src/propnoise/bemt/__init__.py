@@ -1,1 +1,17 @@
-"""propnoise.bemt"""
+"""Blade element momentum theory (Ning's guaranteed-convergence method) as OpenMDAO components.
+
+Public: :class:`BEMTGroup`, :class:`MeshComp`, and the parts :class:`InflowComp`,
+:class:`LoadsComp`, :class:`ThrustTorqueComp`, :class:`PowerEfficiencyComp`. Plain-numpy
+kernels are in :mod:`propnoise.bemt.kernels`.
+"""
+
+from propnoise.bemt.bemt_group import BEMTGroup
+from propnoise.bemt.inflow_comp import InflowComp
+from propnoise.bemt.kernels import BEMTConvergenceError
+from propnoise.bemt.loads_comp import LoadsComp
+from propnoise.bemt.mesh_comp import MeshComp
+from propnoise.bemt.power_efficiency_comp import PowerEfficiencyComp
+from propnoise.bemt.thrust_torque_comp import ThrustTorqueComp
+
+__all__ = ["BEMTGroup", "MeshComp", "InflowComp", "LoadsComp", "ThrustTorqueComp",
+           "PowerEfficiencyComp", "BEMTConvergenceError"]
