@@ -29,8 +29,12 @@ An exactly zero harmonic would give -inf dB and an infinite derivative of the le
 here is therefore computed from ``mean_square + MS_FLOOR`` with ``MS_FLOOR = (1e-12 Pa)**2``,
 i.e. a floor of 10*log10(1e-24 / (20e-6)**2) = -146.0 dB, far below any audible or numerically
 meaningful tonal level (the change to a 0 dB harmonic is 1e-14 dB). Levels are then always
-finite, and so are their derivatives: d(level)/dp is bounded by 10/ln(10) / (2*sqrt(MS_FLOOR))
-times the DFT row norm, and is exactly zero at an exactly zero harmonic.
+finite, and so are their derivatives: |d SPL_m / d p_j| <= 10/ln(10) * sqrt(scale_m / MS_FLOOR)
+(scale_m = 2/N**2, see :func:`dft_matrices`), and the derivative is exactly zero at an exactly
+zero harmonic. A harmonic that vanishes only to round-off (~1e-16 of the record's amplitude,
+below the floor) has a level derivative set by that round-off: within the bound, but with no
+meaning. No floor avoids that without also biasing real, quiet harmonics (a floor large enough
+to make round-off derivatives negligible would sit near 0 dB), so the floor is kept tiny.
 
 References
 ----------

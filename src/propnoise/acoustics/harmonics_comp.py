@@ -35,6 +35,16 @@ class HarmonicsComp(om.ExplicitComponent):
     it would equal the unweighted OASPL 10*log10(mean((p - mean p)**2)/p_ref**2) exactly
     (Parseval).
 
+    Only the periodic record of an observer moving with the hub fits this model. For a
+    stationary observer in forward flight the received tones are Doppler shifted and the record
+    is not periodic over one blade passage, so the bins would not be the harmonics.
+
+    The level of a harmonic that is zero only to round-off (e.g. every other harmonic of a
+    synthetic pure tone) sits at the -146 dB floor and its derivative with respect to ``p`` is
+    set by that round-off: finite and bounded (see :mod:`propnoise.acoustics.a_weighting`) but
+    meaningless, and it will differ from a complex-step estimate. It has no effect on
+    ``oaspl_a`` unless the whole record is silent.
+
     Options
     -------
     num_nodes : int
@@ -56,7 +66,7 @@ class HarmonicsComp(om.ExplicitComponent):
     p : (num_nodes, num_observers, num_times) [Pa]
         Acoustic pressure over one blade-passage period.
     omega : (num_nodes,) [rad/s]
-        Rotation rate, > 0; sets the harmonic frequencies for the A-weighting.
+        Rotation rate, > 0 (default 200); sets the harmonic frequencies for the A-weighting.
 
     Outputs
     -------
@@ -105,7 +115,8 @@ class HarmonicsComp(om.ExplicitComponent):
 
         self.add_input("p", shape=(nn, no, nt), units="Pa",
                        desc="acoustic pressure over one blade-passage period")
-        self.add_input("omega", shape=(nn,), units="rad/s", desc="rotation rate")
+        # Same default as the F1A components' omega, so promoting both to one name is unambiguous.
+        self.add_input("omega", val=200.0, shape=(nn,), units="rad/s", desc="rotation rate")
         # OpenMDAO has no decibel unit; levels are declared dimensionless and documented as dB.
         self.add_output("spl_harmonics", shape=(nn, no, nh), units=None,
                         desc="SPL of blade-passing harmonics 1..num_harmonics, dB re 20 uPa")

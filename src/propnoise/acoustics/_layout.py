@@ -1,0 +1,89 @@
+"""Shared option declarations, default input values and sparsity patterns of the F1A components.
+
+Source points are laid out (num_nodes, num_observers, num_times, num_blades, num_radial);
+pressures (num_nodes, num_observers, num_times); both flattened in C order.
+"""
+
+import numpy as np
+
+from propnoise.errors import check_positive_option
+
+from .f1a_kernels import OBSERVER_MOTIONS
+
+DEFAULTS = {
+    "radii": 0.5,
+    "dradii": 0.1,
+    "chord": 0.1,
+    "omega": 200.0,
+    "v": 0.0,
+    "c0": 340.0,
+    "rho": 1.225,
+    "Np": 100.0,
+    "Tp": 20.0,
+}
+DEFAULT_OBSERVER = (0.0, 0.0, -10.0)
+
+
+def declare_source_options(options, with_motion=True):
+    """Options every F1A component shares (Dymos style: all sizes are options)."""
+    options.declare("num_nodes", default=1, types=int, desc="number of operating points")
+    options.declare("num_radial", default=15, types=int, desc="lifting-line elements per blade")
+    options.declare("num_blades", default=3, types=int, desc="number of blades")
+    options.declare("num_observers", default=1, types=int, desc="number of observers")
+    options.declare("num_times", default=64, types=int,
+                    desc="observer times per blade passage")
+    if with_motion:
+        options.declare("observer_motion", default="with_hub", values=OBSERVER_MOTIONS,
+                        desc="'with_hub': observer moves with the hub (periodic signal); "
+                             "'stationary': observer fixed in the air")
+
+
+def check_sizes(options, names=("num_nodes", "num_radial", "num_blades", "num_observers",
+                                 "num_times")):
+    for name in names:
+        check_positive_option(name, options[name])
+
+
+def default_observer(nn, no):
+    return np.tile(np.asarray(DEFAULT_OBSERVER), (nn, no, 1))
+
+
+class SourceLayout:
+    """Index arrays for the sparse Jacobians between source-point, pressure and input arrays."""
+
+    def __init__(self, nn, no, nt, nb, nr):
+        self.nn, self.no, self.nt, self.nb, self.nr = nn, no, nt, nb, nr
+        self.src_shape = (nn, no, nt, nb, nr)
+        self.p_shape = (nn, no, nt)
+        self.n_src = nn * no * nt * nb * nr
+        self.n_p = nn * no * nt
+        node = np.arange(nn)[:, None, None, None, None]
+        obs = np.arange(no)[None, :, None, None, None]
+        time = np.arange(nt)[None, None, :, None, None]
+        rad = np.arange(nr)[None, None, None, None, :]
+        shape = self.src_shape
+        p_index = (node * no + obs) * nt + time
+        # source point -> its own index; its node; its (node, radial) element; its pressure
+        self.src_rows = np.arange(self.n_src)
+        self.src_node = np.broadcast_to(node, shape).ravel()
+        self.src_elem = np.broadcast_to(node * nr + rad, shape).ravel()
+        self.src_p = np.broadcast_to(p_index, shape).ravel()
+        self.src_obs = np.broadcast_to(node * no + obs, shape).ravel()
+        # pressure point -> node, observer
+        p_node = np.arange(nn)[:, None, None]
+        p_obs = np.arange(no)[None, :, None]
+        self.p_rows = np.arange(self.n_p)
+        self.p_node = np.broadcast_to(p_node, self.p_shape).ravel()
+        self.p_obs = np.broadcast_to(p_node * no + p_obs, self.p_shape).ravel()
+        # (pressure, element) pairs for partials wrt (nn, nr) inputs summed over blades
+        pe_shape = (nn, no, nt, nr)
+        self.pe_rows = np.broadcast_to(np.arange(self.n_p).reshape(nn, no, nt, 1),
+                                       pe_shape).ravel()
+        self.pe_cols = np.broadcast_to((np.arange(nn)[:, None, None, None] * nr
+                                        + np.arange(nr)[None, None, None, :]), pe_shape).ravel()
+
+    def xyz_pattern(self, rows_obs, rows):
+        """Rows/cols for an output depending on the 3 components of its observer position."""
+        r = np.repeat(rows, 3)
+        c = (3 * np.repeat(rows_obs, 3) + np.tile(np.arange(3), rows.size))
+        return r, c

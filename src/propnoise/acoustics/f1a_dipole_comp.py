@@ -1,0 +1,56 @@
+"""Compact F1A dipole (loading) noise of the lifting line, near-field term included."""
+
+import numpy as np
+
+from ._f1a_base import F1ASourceSumComp
+from .f1a_kernels import dipole_kernel
+
+
+class F1ADipoleComp(F1ASourceSumComp):
+    """Loading noise: paper eqs. (6)-(9) for steady blade loads.
+
+    ``4 pi c0 p_L = sum [dF_i/dt D_1A,i + F_i E_1A,i]_ret`` with
+    ``D_1A = R(0,1) B_1``, ``E_1A = R(0,1) dB_1/dt + c0 R(2,1) rhat`` (the near-field term) and
+    ``B_1 = R(1,1) rhat``; ``F`` is the element force on the fluid from
+    :class:`BladeLoadsComp` and turns with the blade.
+
+    Inputs
+    ------
+    emission_time : (num_nodes, num_observers, num_times, num_blades, num_radial) [s]
+    t : (num_nodes, num_observers, num_times) [s] observer times
+    radii : (num_nodes, num_radial) [m]
+    force_axial, force_tangential : (num_nodes, num_radial) [N]
+    omega [rad/s], v [m/s], c0 [m/s] : (num_nodes,)
+    observer_position : (num_nodes, num_observers, 3) [m] at t = 0
+
+    Outputs
+    -------
+    p_loading : (num_nodes, num_observers, num_times) [Pa]
+    """
+
+    element_inputs = (("force_axial", "N", 0.0), ("force_tangential", "N", 0.0))
+    node_inputs = (("omega", "rad/s"), ("v", "m/s"), ("c0", "m/s"))
+    output_name = "p_loading"
+
+    @staticmethod
+    def _forces(inputs):
+        return (inputs["force_axial"][:, None, None, None, :],
+                inputs["force_tangential"][:, None, None, None, :])
+
+    def compute(self, inputs, outputs):
+        self._check_common(inputs)
+        geo = self._geometry(inputs)
+        _, _, R, W, V, C = geo[:6]
+        wx, wr, wp = geo[8:11]
+        fx, ft = self._forces(inputs)
+        outputs["p_loading"] = np.sum(dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft),
+                                      axis=(3, 4))
+
+    def compute_partials(self, inputs, partials):
+        geo = self._geometry(inputs)
+        _, _, R, W, V, C = geo[:6]
+        wx, wr, wp = geo[8:11]
+        fx, ft = self._forces(inputs)
+        _, g = dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft, partials=True)
+        elem = {"force_axial": g[7], "force_tangential": g[8]}
+        self._set_partials(partials, inputs, geo, g[:6], elem, {"c0": g[6]})

@@ -1,0 +1,75 @@
+"""Compact F1A tonal noise of a propeller: the acoustics half of the paper's Fig. 2 XDSM."""
+
+import openmdao.api as om
+
+from .acoustic_pressure_comp import AcousticPressureComp
+from .blade_loads_comp import BladeLoadsComp
+from .f1a_dipole_comp import F1ADipoleComp
+from .f1a_kernels import OBSERVER_MOTIONS
+from .f1a_monopole_comp import F1AMonopoleComp
+from .lifting_line_comp import LiftingLineComp
+from .oaspl_comp import OASPLComp
+
+
+class F1AGroup(om.Group):
+    """Thickness and loading noise, total pressure and OASPL at a set of observers.
+
+    Options
+    -------
+    num_nodes, num_radial, num_blades, num_observers, num_times : int
+    observer_motion : "with_hub" (observer fixed to the aircraft; periodic record) or
+        "stationary" (observer fixed in the air; the window is the first blade passage of
+        reception time after t = 0)
+    area_coefficient : float, section area / chord**2 (>= 0)
+
+    Promoted inputs
+    ---------------
+    radii, dradii, chord : (num_nodes, num_radial) [m]
+    Np, Tp : (num_nodes, num_radial) [N/m], loads per unit span on the blade (BEMT convention)
+    omega [rad/s], v [m/s], c0 [m/s], rho [kg/m**3] : (num_nodes,)
+    observer_position : (num_nodes, num_observers, 3) [m], at t = 0 (hub at the origin)
+
+    Promoted outputs
+    ----------------
+    t : (num_nodes, num_observers, num_times) [s], one blade passage 2 pi/(B omega), no endpoint
+    p_thickness, p_loading, p : (num_nodes, num_observers, num_times) [Pa]
+    oaspl : (num_nodes, num_observers) [dB]
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", default=1, types=int)
+        self.options.declare("num_radial", default=15, types=int)
+        self.options.declare("num_blades", default=3, types=int)
+        self.options.declare("num_observers", default=1, types=int)
+        self.options.declare("num_times", default=64, types=int)
+        self.options.declare("observer_motion", default="with_hub", values=OBSERVER_MOTIONS)
+        self.options.declare("area_coefficient", default=0.0, types=(int, float))
+
+    def setup(self):
+        o = self.options
+        src = {k: o[k] for k in ("num_nodes", "num_radial", "num_blades", "num_observers",
+                                 "num_times", "observer_motion")}
+        rec = {k: o[k] for k in ("num_nodes", "num_observers", "num_times")}
+        self.add_subsystem("lifting_line",
+                           LiftingLineComp(area_coefficient=o["area_coefficient"], **src),
+                           promotes_inputs=["radii", "dradii", "chord", "omega", "v", "c0",
+                                            "observer_position"],
+                           promotes_outputs=["t", "section_area", "emission_time"])
+        self.add_subsystem("blade_loads",
+                           BladeLoadsComp(num_nodes=o["num_nodes"], num_radial=o["num_radial"]),
+                           promotes_inputs=["Np", "Tp", "dradii"],
+                           promotes_outputs=["force_axial", "force_tangential"])
+        self.add_subsystem("monopole", F1AMonopoleComp(**src),
+                           promotes_inputs=["emission_time", "t", "radii", "dradii",
+                                            "section_area", "omega", "v", "c0", "rho",
+                                            "observer_position"],
+                           promotes_outputs=["p_thickness"])
+        self.add_subsystem("dipole", F1ADipoleComp(**src),
+                           promotes_inputs=["emission_time", "t", "radii", "force_axial",
+                                            "force_tangential", "omega", "v", "c0",
+                                            "observer_position"],
+                           promotes_outputs=["p_loading"])
+        self.add_subsystem("pressure", AcousticPressureComp(**rec),
+                           promotes_inputs=["p_thickness", "p_loading"], promotes_outputs=["p"])
+        self.add_subsystem("oaspl", OASPLComp(**rec), promotes_inputs=["p"],
+                           promotes_outputs=["oaspl"])

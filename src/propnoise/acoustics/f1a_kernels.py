@@ -1,0 +1,458 @@
+"""Plain-numpy kernels of the compact F1A on a rotating, translating lifting line.
+
+Physics (paper eqs. 3-9; Lopes, "Compact Assumption Applied to Monopole Term of Farassat's
+Formulations", J. Aircraft 54(5), 2017; Farassat, NASA TM-2007-214853): each lifting-line
+element is a compact source with constant cross-sectional area ``Lambda`` and constant load
+``F`` (force on the fluid) in the blade frame. With dots the derivative with respect to the
+emission (source) time at a fixed field point and ``R(n, m) = r**-n (1 - M_r)**-m``::
+
+    4 pi p_T / rho0 = sum Lambda dl [R(0,2) R''(1,1) + R(0,1) R'(0,1) R'(1,1)]_ret        (3-4)
+    4 pi c0 p_L     = sum dl [F'_i R(0,1) B_1i + F_i (R(0,1) B'_1i + c0 R(2,1) rhat_i)]_ret (6-9)
+
+with ``B_1i = R(1,1) rhat_i``.
+
+Frame (``shared/reference/README.md``): x is the rotation axis (flight and thrust direction);
+the hub is at (v t, 0, 0); blade k has azimuth psi = Omega t + 2 pi k / B from +y toward +z;
+an element of radius R is at (v t, R cos psi, R sin psi). The air is at rest.
+
+Everything the closed forms need reduces to the source-to-observer vector in the element's
+local cylindrical basis (e_x, e_r(psi), e_psi(psi)), ``w = (w_x, w_r, w_psi)``, plus R, Omega,
+v and c0, because the element velocity is ``v e_x + R Omega e_psi``, its acceleration
+``-R Omega**2 e_r``, its jerk ``-R Omega**3 e_psi``, and the element load on the fluid is
+``F = f_x e_x + f_t e_psi`` with ``dF/dt = -f_t Omega e_r``. The partial derivatives are
+hand-coded reverse-mode (adjoint) sweeps through the closed forms, exact to round-off.
+
+The emission time of each (observer time, element) solves ``t - tau - |x_o - y(tau)|/c0 = 0``
+by Newton's method (unique root for subsonic sources) to machine precision; its derivatives
+follow from the implicit-function theorem (the root's derivative is ``dg/dtheta / (1 - M_r)``).
+
+Array layout of source points: (num_nodes, num_observers, num_times, num_blades, num_radial).
+"""
+
+import numpy as np
+
+from propnoise.errors import InputRangeError
+
+P_REF = 20e-6  # Pa, reference pressure of sound pressure levels in air
+
+OBSERVER_MOTIONS = ("with_hub", "stationary")
+
+
+def observer_times(omega, num_blades, num_times):
+    """Uniform observer times over one blade passage, no endpoint.
+
+    Parameters
+    ----------
+    omega : array (num_nodes,) [rad/s]
+    num_blades, num_times : int
+
+    Returns
+    -------
+    t : array (num_nodes, num_times) [s], ``t_j = j T / num_times`` with ``T = 2 pi/(B omega)``.
+    """
+    omega = np.asarray(omega)
+    period = 2.0 * np.pi / (num_blades * omega)
+    return period[:, None] * (np.arange(num_times) / num_times)[None, :]
+
+
+def blade_phases(num_blades):
+    """Azimuth offsets 2 pi k / B of the blades [rad], shape (num_blades,)."""
+    return 2.0 * np.pi * np.arange(num_blades) / num_blades
+
+
+def _broadcast_source(t, radii, omega, v, c0, observer_position, num_blades):
+    """Reshape inputs to broadcast over (nn, no, nt, B, nr)."""
+    t = np.asarray(t)
+    R = np.asarray(radii)[:, None, None, None, :]
+    W = np.asarray(omega)[:, None, None, None, None]
+    V = np.asarray(v)[:, None, None, None, None]
+    C = np.asarray(c0)[:, None, None, None, None]
+    xo = np.asarray(observer_position)
+    X = [xo[:, :, i][:, :, None, None, None] for i in range(3)]
+    T = t[:, :, :, None, None]
+    phase = blade_phases(num_blades)[None, None, None, :, None]
+    return T, R, W, V, C, X, phase
+
+
+def local_vector(tau, t, R, W, V, X, phase, observer_motion):
+    """Source-to-observer vector at emission time ``tau`` in the local cylindrical basis.
+
+    Returns ``wx, wr, wp, cos_psi, sin_psi`` (broadcast shapes). The observer is at
+    ``X + (v t, 0, 0)`` ("with_hub") or ``X`` ("stationary") at observer time ``t``.
+    """
+    psi = W * tau + phase
+    cp = np.cos(psi)
+    sp = np.sin(psi)
+    if observer_motion == "with_hub":
+        wx = X[0] + V * (t - tau)
+    else:
+        wx = X[0] - V * tau
+    wr = X[1] * cp + X[2] * sp - R
+    wp = -X[1] * sp + X[2] * cp
+    return wx, wr, wp, cp, sp
+
+
+def check_subsonic(radii, omega, v, c0, where=""):
+    """Raise :class:`InputRangeError` if any element moves at Mach >= 1.
+
+    The element Mach number bounds the relative Mach number M_r of every observer direction;
+    at or above 1 the retarded-time root is no longer unique and the compact F1A is singular.
+    """
+    R = np.real(np.asarray(radii))
+    W = np.real(np.asarray(omega))[:, None]
+    V = np.real(np.asarray(v))[:, None]
+    C = np.real(np.asarray(c0))[:, None]
+    mach = np.sqrt(V**2 + (R * W) ** 2) / C
+    if np.any(mach >= 1.0):
+        idx = np.unravel_index(np.argmax(mach), mach.shape)
+        raise InputRangeError(
+            f"{where}: source element Mach number (= max relative Mach number M_r over "
+            f"observer directions) must be < 1; got M = {mach[idx]:.6g} at node {idx[0]}, "
+            f"radial element {idx[1]} (supersonic tips or flight are not supported)")
+
+
+def solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
+                         observer_motion="with_hub", max_iter=60):
+    """Emission times of every (node, observer, observer time, blade, element).
+
+    Newton's method on the propagation delay ``sigma = t - tau``:
+    ``g(sigma) = sigma - |w(sigma)|/c0 = 0`` with ``g'(sigma) = 1 - M_r > 0`` (subsonic),
+    started from the exact delay of a source at the hub centre, iterated to machine precision.
+
+    Parameters
+    ----------
+    t : array (num_nodes, num_observers, num_times) [s], observer (reception) times
+    radii : (num_nodes, num_radial) [m]; omega, v, c0 : (num_nodes,) [rad/s, m/s, m/s]
+    observer_position : (num_nodes, num_observers, 3) [m] at t = 0
+
+    Returns
+    -------
+    tau : array (num_nodes, num_observers, num_times, num_blades, num_radial) [s]
+    """
+    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+                                                num_blades)
+    # Observer position relative to the hub at time t (x component only depends on motion).
+    if observer_motion == "with_hub":
+        Xx = X[0] + 0.0 * T
+    else:
+        Xx = X[0] - V * T
+    rho2 = X[1] ** 2 + X[2] ** 2
+    # Delay of a source sitting at the hub: (c^2 - v^2) s^2 - 2 v Xx s - |X|^2 = 0.
+    a = C**2 - V**2
+    sigma = (V * Xx + np.sqrt((V * Xx) ** 2 + a * (Xx**2 + rho2))) / a
+    sigma = sigma + 0.0 * R + 0.0 * phase
+    # Round-off floor of the residual: a few ulps of the largest time involved.
+    tol = 32.0 * np.finfo(float).eps * (np.max(np.abs(np.real(sigma))) + np.max(np.abs(np.real(T))))
+    for _ in range(max_iter):
+        tau = T - sigma
+        wx, wr, wp, _, _ = local_vector(tau, T, R, W, V, X, phase, observer_motion)
+        dist = np.sqrt(wx**2 + wr**2 + wp**2)
+        q = (V * wx + R * W * wp) / dist  # source speed towards the observer
+        g = sigma - dist / C
+        dsigma = g / (1.0 - q / C)
+        sigma = sigma - dsigma
+        if np.max(np.abs(dsigma)) <= tol:
+            break
+    else:
+        raise InputRangeError(
+            "F1A emission-time solve did not converge (max Newton step "
+            f"{np.max(np.abs(dsigma)):.3g} s); check that all sources are subsonic")
+    return T - sigma
+
+
+def emission_time_partials(tau, t, radii, omega, v, c0, observer_position, num_blades,
+                           observer_motion="with_hub", t_depends_on_omega=True):
+    """Implicit-function-theorem derivatives of the emission times.
+
+    With ``t`` on the uniform blade-passage grid (``t_depends_on_omega``), ``dt/domega =
+    -t/omega`` is included in ``dtau/domega``.
+
+    Returns
+    -------
+    dict of arrays shaped like ``tau``: 'radii', 'omega', 'v', 'c0', 'x0', 'y0', 'z0'.
+    """
+    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+                                                num_blades)
+    wx, wr, wp, cp, sp = local_vector(tau, T, R, W, V, X, phase, observer_motion)
+    dist = np.sqrt(wx**2 + wr**2 + wp**2)
+    nx, nr, npsi = wx / dist, wr / dist, wp / dist
+    q = V * nx + R * W * npsi
+    s = 1.0 - q / C
+    sigma = T - tau
+    k = 1.0 / (C * s)  # d sigma / d theta = (d dist / d theta at fixed sigma) / (c s)
+    out = {}
+    out["radii"] = -(-nr * k)  # tau = t - sigma
+    if observer_motion == "with_hub":
+        ddist_dv = nx * sigma
+    else:
+        ddist_dv = nx * (sigma - T)
+    out["v"] = -ddist_dv * k
+    out["c0"] = -(-dist / (C * C * s))
+    # psi = omega (t - sigma) + phase; at fixed sigma d psi/d omega = t - sigma (+ omega dt/dW).
+    ddist_dpsi = -R * npsi
+    if t_depends_on_omega:
+        dt_dW = -T / W
+        dpsi_dW = (T - sigma) + W * dt_dW
+        ddist_dW = ddist_dpsi * dpsi_dW
+        if observer_motion == "stationary":
+            ddist_dW = ddist_dW + nx * (-V * dt_dW)
+        out["omega"] = dt_dW - ddist_dW * k
+    else:
+        out["omega"] = -ddist_dpsi * (T - sigma) * k
+    out["x0"] = -nx * k
+    out["y0"] = -(nr * cp - npsi * sp) * k
+    out["z0"] = -(nr * sp + npsi * cp) * k
+    return out
+
+
+def monopole_kernel(wx, wr, wp, R, W, V, C, partials=False):
+    """Compact F1A thickness kernel ``C_1A`` (paper eq. 4) for a unit area.
+
+    ``p_T = rho0 Lambda dl C_1A / (4 pi)``. Inputs are the local source-to-observer vector
+    [m], element radius [m], rotation rate [rad/s], flight speed [m/s], speed of sound [m/s].
+
+    Returns ``C_1A`` [1/m**3 ... per unit area-length: Pa / (kg/m**3 m**3) * 4 pi] and, with
+    ``partials``, the tuple of its derivatives with respect to (wx, wr, wp, R, W, V, C).
+    """
+    d2 = wx * wx + wr * wr + wp * wp
+    r = np.sqrt(d2)
+    ir = 1.0 / r
+    nx, nr, npsi = wx * ir, wr * ir, wp * ir
+    RW = R * W
+    q = V * nx + RW * npsi            # c M_r
+    qa = -RW * W * nr                 # a . rhat
+    qj = -RW * W * W * npsi           # jerk . rhat
+    uu = V * V + RW * RW
+    h = q * q - uu
+    qd = qa + h * ir                  # d(c M_r)/dtau
+    qdd = qj + q * qa * ir + 2.0 * q * qd * ir + h * q * ir * ir
+    ic = 1.0 / C
+    s = 1.0 - q * ic
+    sd = -qd * ic
+    sdd = -qdd * ic
+    D = r * s
+    Dd = -q * s + r * sd
+    Ddd = -qd * s - 2.0 * q * sd + r * sdd
+    iD = 1.0 / D
+    iD2 = iD * iD
+    R1d = -Dd * iD2
+    R1dd = 2.0 * Dd * Dd * iD2 * iD - Ddd * iD2
+    i_s = 1.0 / s
+    is2 = i_s * i_s
+    is3 = is2 * i_s
+    kern = R1dd * is2 - sd * R1d * is3
+    if not partials:
+        return kern
+    # Reverse sweep (adjoints, d kern / d .).
+    b_R1dd = is2
+    b_R1d = -sd * is3
+    b_sd = -R1d * is3
+    b_s = -2.0 * R1dd * is3 + 3.0 * sd * R1d * is2 * is2
+    b_Dd = 4.0 * Dd * iD2 * iD * b_R1dd - iD2 * b_R1d
+    b_iD = (6.0 * Dd * Dd * iD2 - 2.0 * Ddd * iD) * b_R1dd - 2.0 * Dd * iD * b_R1d
+    b_Ddd = -iD2 * b_R1dd
+    b_D = -iD2 * b_iD
+    # Ddd = -qd s - 2 q sd + r sdd
+    b_qd = -s * b_Ddd
+    b_s = b_s - qd * b_Ddd
+    b_q = -2.0 * sd * b_Ddd
+    b_sd = b_sd - 2.0 * q * b_Ddd
+    b_r = sdd * b_Ddd
+    b_sdd = r * b_Ddd
+    # Dd = -q s + r sd
+    b_q = b_q - s * b_Dd
+    b_s = b_s - q * b_Dd
+    b_r = b_r + sd * b_Dd
+    b_sd = b_sd + r * b_Dd
+    # D = r s
+    b_r = b_r + s * b_D
+    b_s = b_s + r * b_D
+    # s, sd, sdd
+    ic2 = ic * ic
+    b_qdd = -ic * b_sdd
+    b_C = (qdd * b_sdd + qd * b_sd + q * b_s) * ic2
+    b_qd = b_qd - ic * b_sd
+    b_q = b_q - ic * b_s
+    # qdd = qj + q qa ir + 2 q qd ir + h q ir^2
+    b_qj = b_qdd
+    b_q = b_q + (qa * ir + 2.0 * qd * ir + h * ir * ir) * b_qdd
+    b_qa = q * ir * b_qdd
+    b_qd = b_qd + 2.0 * q * ir * b_qdd
+    b_h = q * ir * ir * b_qdd
+    b_ir = (q * qa + 2.0 * q * qd + 2.0 * h * q * ir) * b_qdd
+    # qd = qa + h ir
+    b_qa = b_qa + b_qd
+    b_h = b_h + ir * b_qd
+    b_ir = b_ir + h * b_qd
+    # h = q^2 - uu
+    b_q = b_q + 2.0 * q * b_h
+    b_uu = -b_h
+    b_V = 2.0 * V * b_uu
+    b_RW = 2.0 * RW * b_uu
+    # qj = -RW W^2 npsi ; qa = -RW W nr
+    b_RW = b_RW - W * W * npsi * b_qj - W * nr * b_qa
+    b_W = -2.0 * RW * W * npsi * b_qj - RW * nr * b_qa
+    b_np = -RW * W * W * b_qj
+    b_nr = -RW * W * b_qa
+    # q = V nx + RW npsi
+    b_V = b_V + nx * b_q
+    b_nx = V * b_q
+    b_RW = b_RW + npsi * b_q
+    b_np = b_np + RW * b_q
+    b_R = W * b_RW
+    b_W = b_W + R * b_RW
+    return kern, _vector_adjoint(wx, wr, wp, ir, b_nx, b_nr, b_np, b_ir, b_r) + (b_R, b_W, b_V,
+                                                                                 b_C)
+
+
+def _vector_adjoint(wx, wr, wp, ir, b_nx, b_nr, b_np, b_ir, b_r):
+    """Back-propagate through ``r = |w|``, ``ir = 1/r``, ``n = w ir``."""
+    b_ir = b_ir + wx * b_nx + wr * b_nr + wp * b_np
+    b_r = b_r - ir * ir * b_ir
+    g = b_r * ir
+    return (ir * b_nx + wx * g, ir * b_nr + wr * g, ir * b_np + wp * g)
+
+
+def dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft, partials=False):
+    """Compact F1A loading pressure ``p_L`` [Pa] of one element (paper eqs. 6-9).
+
+    ``fx`` and ``ft`` [N] are the element's force on the fluid along e_x and e_psi
+    (``F = fx e_x + ft e_psi``, ``dF/dtau = -ft W e_r``).
+
+    Returns ``p_L`` and, with ``partials``, its derivatives with respect to
+    (wx, wr, wp, R, W, V, C, fx, ft).
+    """
+    d2 = wx * wx + wr * wr + wp * wp
+    r = np.sqrt(d2)
+    ir = 1.0 / r
+    nx, nr, npsi = wx * ir, wr * ir, wp * ir
+    RW = R * W
+    q = V * nx + RW * npsi
+    qa = -RW * W * nr
+    uu = V * V + RW * RW
+    h = q * q - uu
+    qd = qa + h * ir
+    ic = 1.0 / C
+    s = 1.0 - q * ic
+    sd = -qd * ic
+    D = r * s
+    Dd = -q * s + r * sd
+    iD = 1.0 / D
+    R1d = -Dd * iD * iD
+    Fn = fx * nx + ft * npsi          # F . rhat
+    Fdn = -ft * W * nr                # dF/dtau . rhat
+    Fu = fx * V + ft * RW             # F . u
+    A = Fdn + (q * Fn - Fu) * ir      # dF.rhat + F . d(rhat)/dtau * r
+    i_s = 1.0 / s
+    is2 = i_s * i_s
+    k4 = 0.25 / np.pi
+    P = A * ir * is2 + Fn * R1d * i_s + C * Fn * ir * ir * i_s
+    pl = k4 * ic * P
+    if not partials:
+        return pl
+    b_P = k4 * ic
+    b_C = -k4 * ic * ic * P
+    b_A = ir * is2 * b_P
+    b_ir = (A * is2 + 2.0 * C * Fn * ir * i_s) * b_P
+    b_s = -(2.0 * A * ir * is2 * i_s + Fn * R1d * is2 + C * Fn * ir * ir * is2) * b_P
+    b_Fn = (R1d * i_s + C * ir * ir * i_s) * b_P
+    b_R1d = Fn * i_s * b_P
+    b_C = b_C + Fn * ir * ir * i_s * b_P
+    # A
+    b_Fdn = b_A
+    b_q = Fn * ir * b_A
+    b_Fn = b_Fn + q * ir * b_A
+    b_Fu = -ir * b_A
+    b_ir = b_ir + (q * Fn - Fu) * b_A
+    # R1d = -Dd / D^2
+    b_Dd = -iD * iD * b_R1d
+    b_D = 2.0 * Dd * iD * iD * iD * b_R1d
+    b_q = b_q - s * b_Dd
+    b_s = b_s - q * b_Dd
+    b_r = sd * b_Dd
+    b_sd = r * b_Dd
+    b_r = b_r + s * b_D
+    b_s = b_s + r * b_D
+    b_qd = -ic * b_sd
+    b_C = b_C + (qd * b_sd + q * b_s) * ic * ic
+    b_q = b_q - ic * b_s
+    # loads
+    b_fx = V * b_Fu + nx * b_Fn
+    b_ft = RW * b_Fu - W * nr * b_Fdn + npsi * b_Fn
+    b_V = fx * b_Fu
+    b_RW = ft * b_Fu
+    b_W = -ft * nr * b_Fdn
+    b_nr = -ft * W * b_Fdn
+    b_nx = fx * b_Fn
+    b_np = ft * b_Fn
+    # qd = qa + h ir
+    b_qa = b_qd
+    b_h = ir * b_qd
+    b_ir = b_ir + h * b_qd
+    b_q = b_q + 2.0 * q * b_h
+    b_uu = -b_h
+    b_V = b_V + 2.0 * V * b_uu
+    b_RW = b_RW + 2.0 * RW * b_uu
+    b_RW = b_RW - W * nr * b_qa
+    b_W = b_W - RW * nr * b_qa
+    b_nr = b_nr - RW * W * b_qa
+    b_V = b_V + nx * b_q
+    b_nx = b_nx + V * b_q
+    b_RW = b_RW + npsi * b_q
+    b_np = b_np + RW * b_q
+    b_R = W * b_RW
+    b_W = b_W + R * b_RW
+    return pl, _vector_adjoint(wx, wr, wp, ir, b_nx, b_nr, b_np, b_ir, b_r) + (
+        b_R, b_W, b_V, b_C, b_fx, b_ft)
+
+
+def chain_to_inputs(g, tau, t, R, W, V, X, phase, wr, wp, cp, sp, observer_motion):
+    """Map kernel derivatives wrt (wx, wr, wp, R, W, V) to (tau, t, radii, omega, v, x0, y0, z0).
+
+    ``g`` is (g_wx, g_wr, g_wp, g_R, g_W, g_V); ``psi = W tau + phase``.
+    """
+    gx, gr, gp, gR, gW, gV = g
+    g_rot = gr * wp - gp * (wr + R)  # d/dpsi
+    out = {}
+    out["tau"] = -V * gx + W * g_rot
+    out["t"] = V * gx if observer_motion == "with_hub" else None
+    out["radii"] = gR - gr
+    out["omega"] = gW + tau * g_rot
+    out["v"] = gV + gx * ((t - tau) if observer_motion == "with_hub" else -tau)
+    out["x0"] = gx
+    out["y0"] = gr * cp - gp * sp
+    out["z0"] = gr * sp + gp * cp
+    return out
+
+
+def f1a_pressure(t, radii, dradii, section_area, Np, Tp, omega, v, c0, rho, observer_position,
+                 num_blades, observer_motion="with_hub"):
+    """Thickness and loading acoustic pressure at arbitrary observer times.
+
+    Parameters
+    ----------
+    t : (num_nodes, num_observers, num_times) [s] observer (reception) times
+    radii, dradii, section_area : (num_nodes, num_radial) [m, m, m**2]
+    Np, Tp : (num_nodes, num_radial) [N/m] loads per unit span on the blade
+    omega, v, c0, rho : (num_nodes,) [rad/s, m/s, m/s, kg/m**3]
+    observer_position : (num_nodes, num_observers, 3) [m] at t = 0
+    num_blades : int
+    observer_motion : "with_hub" or "stationary"
+
+    Returns
+    -------
+    p_thickness, p_loading : (num_nodes, num_observers, num_times) [Pa]
+    """
+    check_subsonic(radii, omega, v, c0, where="f1a_pressure")
+    tau = solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
+                               observer_motion)
+    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+                                                num_blades)
+    wx, wr, wp, _, _ = local_vector(tau, T, R, W, V, X, phase, observer_motion)
+    kt = (np.asarray(rho)[:, None] * np.asarray(section_area) * np.asarray(dradii)
+          / (4.0 * np.pi))[:, None, None, None, :]
+    p_t = np.sum(kt * monopole_kernel(wx, wr, wp, R, W, V, C), axis=(3, 4))
+    fx = (-np.asarray(Np) * np.asarray(dradii))[:, None, None, None, :]
+    ft = (np.asarray(Tp) * np.asarray(dradii))[:, None, None, None, :]
+    p_l = np.sum(dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft), axis=(3, 4))
+    return p_t, p_l
