@@ -7,6 +7,7 @@ from .blade_loads_comp import BladeLoadsComp
 from .f1a_dipole_comp import F1ADipoleComp
 from .f1a_kernels import OBSERVER_MOTIONS
 from .f1a_monopole_comp import F1AMonopoleComp
+from .harmonics_comp import HarmonicsComp
 from .lifting_line_comp import LiftingLineComp
 from .oaspl_comp import OASPLComp
 
@@ -21,6 +22,8 @@ class F1AGroup(om.Group):
         "stationary" (observer fixed in the air; the window is the first blade passage of
         reception time after t = 0)
     area_coefficient : float, section area / chord**2 (>= 0)
+    num_harmonics : int or None, blade-passing harmonics in ``spl_harmonics`` (default None:
+        all fully resolved ones, (num_times - 1)//2; see :class:`HarmonicsComp`)
 
     Promoted inputs
     ---------------
@@ -34,6 +37,11 @@ class F1AGroup(om.Group):
     t : (num_nodes, num_observers, num_times) [s], one blade passage 2 pi/(B omega), no endpoint
     p_thickness, p_loading, p : (num_nodes, num_observers, num_times) [Pa]
     oaspl : (num_nodes, num_observers) [dB]
+    spl_harmonics : (num_nodes, num_observers, num_harmonics) [dB], blade-passing harmonics
+    oaspl_a : (num_nodes, num_observers) [dB(A)], A-weighted OASPL
+
+    ``spl_harmonics`` and ``oaspl_a`` come from :class:`HarmonicsComp` and are meaningful for
+    the periodic ``"with_hub"`` record only (a stationary observer's record is not periodic).
     """
 
     def initialize(self):
@@ -44,6 +52,7 @@ class F1AGroup(om.Group):
         self.options.declare("num_times", default=64, types=int)
         self.options.declare("observer_motion", default="with_hub", values=OBSERVER_MOTIONS)
         self.options.declare("area_coefficient", default=0.0, types=(int, float))
+        self.options.declare("num_harmonics", default=None, allow_none=True)
 
     def setup(self):
         o = self.options
@@ -73,3 +82,8 @@ class F1AGroup(om.Group):
                            promotes_inputs=["p_thickness", "p_loading"], promotes_outputs=["p"])
         self.add_subsystem("oaspl", OASPLComp(**rec), promotes_inputs=["p"],
                            promotes_outputs=["oaspl"])
+        self.add_subsystem("harmonics",
+                           HarmonicsComp(num_blades=o["num_blades"],
+                                         num_harmonics=o["num_harmonics"], **rec),
+                           promotes_inputs=["p", "omega"],
+                           promotes_outputs=["spl_harmonics", "oaspl_a"])
