@@ -32,7 +32,7 @@ class BEMTGroup(om.Group):
     num_bracket_points : int
         Grid points per quadrant when bracketing the residual (default 20).
     xtol : float
-        Absolute tolerance on phi, rad (default 1e-13).
+        Absolute tolerance on phi, rad (default 1e-12).
 
     Promoted inputs
     ---------------
@@ -66,7 +66,7 @@ class BEMTGroup(om.Group):
         self.options.declare("integration", default="rectangle", values=INTEGRATION_METHODS,
                              desc="spanwise integration of thrust and torque")
         self.options.declare("num_bracket_points", default=20, types=int)
-        self.options.declare("xtol", default=1e-13, types=float)
+        self.options.declare("xtol", default=1e-12, types=float)
 
     def setup(self):
         validate_options(self.options)

@@ -56,7 +56,7 @@ class InflowComp(om.ImplicitComponent):
         declare_section_options(self.options)
         self.options.declare("num_bracket_points", default=20, types=int,
                              desc="grid points per quadrant for the bracket search")
-        self.options.declare("xtol", default=1e-13, types=float,
+        self.options.declare("xtol", default=1e-12, types=float,
                              desc="absolute tolerance on phi, rad")
 
     def setup(self):

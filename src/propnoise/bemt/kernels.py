@@ -102,6 +102,16 @@ def _abs_real_sign(x):
     return x * sgn
 
 
+def _loss_from_factors(abs_s, tip_factor, hub_factor):
+    """Prandtl ``F`` from ``|sin(phi)|`` and the phi-independent exponent factors (or None)."""
+    F = 1.0
+    if tip_factor is not None:
+        F = (2.0 / np.pi) * d.arccos(d.exp(-(tip_factor / abs_s)))
+    if hub_factor is not None:
+        F = F * ((2.0 / np.pi) * d.arccos(d.exp(-(hub_factor / abs_s))))
+    return F
+
+
 def prandtl_loss(phi, r, Rhub, Rtip, num_blades, tip_loss=True, hub_loss=True):
     """Prandtl tip and hub loss factor ``F`` (see module docstring).
 
@@ -121,15 +131,9 @@ def prandtl_loss(phi, r, Rhub, Rtip, num_blades, tip_loss=True, hub_loss=True):
     F : ndarray (or Dual)
         Loss factor in (0, 1]; 1 where both are off. Tends to 0 as r -> Rtip or r -> Rhub.
     """
-    abs_s = _abs_real_sign(d.sin(phi))
-    F = 1.0
-    if tip_loss:
-        ftip = 0.5 * num_blades * (Rtip - r) / (r * abs_s)
-        F = (2.0 / np.pi) * d.arccos(d.exp(-ftip))
-    if hub_loss:
-        fhub = 0.5 * num_blades * (r - Rhub) / (Rhub * abs_s)
-        F = F * ((2.0 / np.pi) * d.arccos(d.exp(-fhub)))
-    return F
+    tip = 0.5 * num_blades * (Rtip - r) / r if tip_loss else None
+    hub = 0.5 * num_blades * (r - Rhub) / Rhub if hub_loss else None
+    return _loss_from_factors(_abs_real_sign(d.sin(phi)), tip, hub)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -153,25 +157,58 @@ def _airfoil(airfoil, alpha, Re, Mach):
     return d.Dual(coef.cl, gcl), d.Dual(coef.cd, gcd)
 
 
-def _section(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades,
-             airfoil, tip_loss, hub_loss):
-    """Intermediate quantities shared by the residual and the loads."""
+def station_constants(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades,
+                      tip_loss=True, hub_loss=True):
+    """Everything at a station that does not depend on ``phi`` (computed once per solve).
+
+    Returns a dict: ``Vy`` = omega r, ``v_over_Vy``, ``Re``, ``Mach``, ``theta``, ``rho_c``
+    (rho chord), ``solidity_q`` = B c / (8 pi r) (= sigma'/4), and the Prandtl exponent factors
+    ``tip`` = B (Rtip - r) / (2 r), ``hub`` = B (r - Rhub) / (2 Rhub) (None when off).
+    """
     Vy = omega * radii
     W0 = d.sqrt(v * v + Vy * Vy)
-    Re = rho * W0 * chord / mu
-    Mach = W0 / c0
-    alpha = theta - phi
-    cl, cd = _airfoil(airfoil, alpha, Re, Mach)
+    return dict(
+        Vy=Vy,
+        v_over_Vy=v / Vy,
+        Re=rho * W0 * chord / mu,
+        Mach=W0 / c0,
+        theta=theta,
+        rho_c=rho * chord,
+        solidity_q=(num_blades / (8.0 * np.pi)) * chord / radii,
+        tip=0.5 * num_blades * (Rtip - radii) / radii if tip_loss else None,
+        hub=0.5 * num_blades * (radii - Rhub) / Rhub if hub_loss else None,
+    )
+
+
+def _phi_state(phi, const, airfoil):
+    """phi-dependent quantities shared by the residual and the loads."""
+    alpha = const["theta"] - phi
+    cl, cd = _airfoil(airfoil, alpha, const["Re"], const["Mach"])
     s = d.sin(phi)
     c = d.cos(phi)
     cn = cl * c - cd * s
     ct = cl * s + cd * c
-    F = prandtl_loss(phi, radii, Rhub, Rtip, num_blades, tip_loss, hub_loss)
+    F = _loss_from_factors(_abs_real_sign(s), const["tip"], const["hub"])
     # sigma' / (4 F sin(phi)) appears in k, kp, the residual and W.
-    q = (num_blades / (8.0 * np.pi)) * chord / (radii * F * s)
+    q = const["solidity_q"] / (F * s)
     # cos(phi) * (1 + kp), regular at phi = pi/2.
     tang = c + q * ct
-    return dict(Vy=Vy, alpha=alpha, cl=cl, cd=cd, s=s, cn=cn, ct=ct, F=F, q=q, tang=tang)
+    return dict(alpha=alpha, cl=cl, cd=cd, s=s, cn=cn, ct=ct, F=F, q=q, tang=tang)
+
+
+def residual_from_constants(phi, const, airfoil):
+    """Ning's residual given :func:`station_constants` (``phi`` broadcasts against them)."""
+    st = _phi_state(phi, const, airfoil)
+    s, q, cn, F = st["s"], st["q"], st["cn"], st["F"]
+    phir = np.real(d.value(phi))
+    qcn = q * cn
+    positive = phir > 0.0
+    axial = d.where(positive, s - qcn, s + qcn)  # sin(phi)(1 - k), sin(phi)(1 + k)
+    # k = q cn / sin(phi); Buhl's region is phi > 0 with k < -2/3.
+    empirical = positive & (np.real(d.value(qcn)) < -_TWO_THIRDS * np.real(d.value(s)))
+    if np.any(empirical):
+        axial = d.where(empirical, _buhl_term(s, qcn, F, empirical), axial)
+    return axial - const["v_over_Vy"] * st["tang"]
 
 
 def bemt_residual(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades,
@@ -182,40 +219,35 @@ def bemt_residual(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *
     ``theta`` [rad], ``Rhub``/``Rtip`` [m], ``v`` [m/s], ``omega`` [rad/s], ``rho`` [kg/m**3],
     ``mu`` [Pa*s], ``c0`` [m/s]. Returns the dimensionless residual of that shape (or a Dual).
     """
-    st = _section(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0,
-                  num_blades=num_blades, airfoil=airfoil, tip_loss=tip_loss, hub_loss=hub_loss)
-    s, q, cn, F = st["s"], st["q"], st["cn"], st["F"]
-    phir = np.real(d.value(phi))
-    # k = q * cn / sin(phi)
-    qcn = q * cn
-    k_real = np.real(d.value(qcn) / d.value(s))
-    positive = phir > 0.0
-    empirical = positive & (k_real < -_TWO_THIRDS)
-
-    momentum_term = s - qcn          # sin(phi) (1 - k)
-    brake_term = s + qcn             # sin(phi) (1 + k)
-    axial = d.where(positive, momentum_term, brake_term)
-    if np.any(empirical):
-        axial = d.where(empirical, _buhl_term(s, qcn, F, empirical), axial)
-    return axial - (v / st["Vy"]) * st["tang"]
+    const = station_constants(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0,
+                              num_blades=num_blades, tip_loss=tip_loss, hub_loss=hub_loss)
+    return residual_from_constants(phi, const, airfoil)
 
 
 def _buhl_term(s, qcn, F, mask):
     """``sin(phi) / (1 - a_t)`` with Buhl's empirical ``a_t`` (evaluated safely everywhere)."""
-    sv = d.value(s)
+    ones = np.ones(np.shape(d.value(s)))
     # Where the branch is not selected, substitute values that keep the arithmetic finite.
-    kt = -qcn / s
-    kt = d.where(mask, kt, np.ones_like(np.real(sv)))
-    Fm = d.where(mask, F, np.ones_like(np.real(sv))) if isinstance(F, d.Dual) else F
+    kt = d.where(mask, -qcn / s, ones)
+    Fm = d.where(mask, F, ones) if isinstance(F, d.Dual) else F
     g1 = 2.0 * Fm * kt - (10.0 / 9.0 - Fm)
-    g2 = 2.0 * Fm * kt - Fm * (4.0 / 3.0 - Fm)
+    g2 = _abs_real_sign(2.0 * Fm * kt - Fm * (4.0 / 3.0 - Fm))
     g3 = 2.0 * Fm * kt - (25.0 / 9.0 - 2.0 * Fm)
-    g2 = _abs_real_sign(g2)
     sg2 = d.sqrt(g2)
     near_singular = np.abs(np.real(d.value(g3))) < 1e-6
-    g3_safe = d.where(near_singular, np.ones_like(np.real(sv)), g3)
+    g3_safe = d.where(near_singular, ones, g3)
     a_t = d.where(near_singular, 1.0 - 0.5 / sg2, (g1 - sg2) / g3_safe)
     return s / (1.0 - a_t)
+
+
+def loads_from_constants(phi, const, airfoil):
+    """Loads given :func:`station_constants`; see :func:`blade_loads`."""
+    st = _phi_state(phi, const, airfoil)
+    # W = Vy / (cos(phi) (1 + kp)); dynamic pressure times chord:
+    W_over = const["Vy"] / st["tang"]
+    qc = 0.5 * const["rho_c"] * W_over * W_over
+    return dict(alpha=st["alpha"], cl=st["cl"], cd=st["cd"], Np=st["cn"] * qc,
+                Tp=st["ct"] * qc)
 
 
 def blade_loads(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades,
@@ -226,13 +258,9 @@ def blade_loads(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, 
     ``Np`` [N/m] (along the thrust axis, positive propulsive) and ``Tp`` [N/m] (in the rotor
     plane, positive opposing rotation), per blade; values are arrays or Duals.
     """
-    st = _section(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0,
-                  num_blades=num_blades, airfoil=airfoil, tip_loss=tip_loss, hub_loss=hub_loss)
-    # W = Vy / (cos(phi) (1 + kp)); dynamic pressure times chord:
-    W_over = st["Vy"] / st["tang"]
-    qc = 0.5 * rho * chord * W_over * W_over
-    return dict(alpha=st["alpha"], cl=st["cl"], cd=st["cd"], Np=st["cn"] * qc,
-                Tp=st["ct"] * qc)
+    const = station_constants(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0,
+                              num_blades=num_blades, tip_loss=tip_loss, hub_loss=hub_loss)
+    return loads_from_constants(phi, const, airfoil)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -287,8 +315,8 @@ def first_bracket(f, start, stop, num_points):
     Parameters
     ----------
     f : callable
-        ``f(x)`` with ``x`` of shape (num_points, m) returns values of that shape (m
-        independent scalar functions evaluated on the grid in one call).
+        ``f(x)`` with ``x`` of shape (num_points, 1) returns values of shape (num_points, m)
+        (m independent scalar functions evaluated on the grid in one call).
     start, stop : float
         Grid ends; the scan runs from ``start`` toward ``stop``.
     num_points : int
@@ -302,91 +330,108 @@ def first_bracket(f, start, stop, num_points):
     """
     grid = np.linspace(start, stop, num_points)
     fx = f(grid[:, None])
-    change = fx[:-1] * fx[1:] <= 0.0
-    change &= np.isfinite(fx[:-1]) & np.isfinite(fx[1:])
+    change = (fx[:-1] * fx[1:] <= 0.0) & np.isfinite(fx[:-1]) & np.isfinite(fx[1:])
     found = change.any(axis=0)
     j = np.argmax(change, axis=0)
     cols = np.arange(fx.shape[1])
     return found, grid[j], grid[j + 1], fx[j, cols], fx[j + 1, cols]
 
 
-def chandrupatla(f, xa, xb, fa, fb, xtol=1e-13, maxiter=100):
+def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
     """Vectorized Chandrupatla root finder on brackets ``[xa, xb]`` (``fa * fb <= 0``).
 
     A safeguarded inverse-quadratic-interpolation / bisection method (T. R. Chandrupatla,
     "A new hybrid quadratic/bisection algorithm for finding the zero of a nonlinear function
     without using derivatives", Advances in Engineering Software 28 (1997) 145-149). All
-    brackets advance together; each iteration costs one call of ``f`` on the unconverged ones.
+    brackets advance together, one call of ``f`` on all of them per iteration; finished ones
+    are frozen. The bracket always contains a sign change, so the method cannot diverge.
 
     Parameters
     ----------
     f : callable
-        ``f(x, idx)``: values at ``x`` (shape (len(idx),)) of functions ``idx``.
+        ``f(x)``: values of the m functions at ``x`` (shape (m,)).
     xa, xb, fa, fb : ndarray (m,)
     xtol : float
         Absolute tolerance on the root (plus 4 eps |x|).
+    maxiter : int
 
     Returns
     -------
     x : ndarray (m,)
-        Roots.
+        Best root estimates.
     converged : bool ndarray (m,)
     """
-    a, b = xb.astype(float), xa.astype(float)
-    fa_, fb_ = fb.astype(float), fa.astype(float)
-    c, fc = b.copy(), fb_.copy()
-    m = a.size
-    x = np.where(np.abs(fa_) < np.abs(fb_), a, b)
-    converged = (fa_ == 0.0) | (fb_ == 0.0)
-    x = np.where(fa_ == 0.0, a, np.where(fb_ == 0.0, b, x))
-    t = np.full(m, 0.5)
-    active = np.flatnonzero(~converged)
     eps = np.finfo(float).eps
+    # a: newest point, b: other end of the bracket, c: previous point.
+    a, b = np.array(xa, dtype=float), np.array(xb, dtype=float)
+    fa_, fb_ = np.array(fa, dtype=float), np.array(fb, dtype=float)
+    c, fc = a.copy(), fa_.copy()
+    x = np.where(np.abs(fa_) < np.abs(fb_), a, b)
+    done = (fa_ == 0.0) | (fb_ == 0.0)
+    x = np.where(fa_ == 0.0, a, np.where(fb_ == 0.0, b, x))
+    # First step: false position (cheap and usually much better than bisection).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip(fa_ / (fa_ - fb_), 0.1, 0.9)
+    t = np.where(np.isfinite(t), t, 0.5)
     for _ in range(maxiter):
-        if active.size == 0:
+        if done.all():
             break
-        aa, bb, cc = a[active], b[active], c[active]
-        faa, fbb, fcc = fa_[active], fb_[active], fc[active]
-        xt = aa + t[active] * (bb - aa)
-        ft = f(xt, active)
-        same = np.sign(ft) == np.sign(faa)
-        # New (a, b, c): keep the bracket [a, b] with a the newest point.
-        cc = np.where(same, aa, bb)
-        fcc = np.where(same, faa, fbb)
-        bb = np.where(same, bb, aa)
-        fbb = np.where(same, fbb, faa)
-        aa, faa = xt, ft
-        use_a = np.abs(faa) < np.abs(fbb)
-        xm = np.where(use_a, aa, bb)
-        fm = np.where(use_a, faa, fbb)
+        xt = a + t * (b - a)
+        xt = np.where(done, x, xt)
+        ft = f(xt)
+        same = np.sign(ft) == np.sign(fa_)
+        c_new = np.where(same, a, b)
+        fc_new = np.where(same, fa_, fb_)
+        b_new = np.where(same, b, a)
+        fb_new = np.where(same, fb_, fa_)
+        a_new, fa_new = xt, ft
+        use_a = np.abs(fa_new) < np.abs(fb_new)
+        xm = np.where(use_a, a_new, b_new)
+        fm = np.where(use_a, fa_new, fb_new)
         tol = 4.0 * eps * np.abs(xm) + xtol
-        width = np.abs(bb - cc)
         with np.errstate(divide="ignore", invalid="ignore"):
-            tl = tol / width
-        done = (tl > 0.5) | (fm == 0.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xi = (aa - bb) / (cc - bb)
-            ph = (faa - fbb) / (fcc - fbb)
+            tl = tol / np.abs(b_new - c_new)
+            xi = (a_new - b_new) / (c_new - b_new)
+            ph = (fa_new - fb_new) / (fc_new - fb_new)
             iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
-            tn = (faa / (fbb - faa) * fcc / (fbb - fcc)
-                  + (cc - aa) / (bb - aa) * faa / (fcc - faa) * fbb / (fcc - fbb))
+            tn = (fa_new / (fb_new - fa_new) * fc_new / (fb_new - fc_new)
+                  + (c_new - a_new) / (b_new - a_new) * fa_new / (fc_new - fa_new)
+                  * fb_new / (fc_new - fb_new))
         tn = np.where(iqi & np.isfinite(tn), tn, 0.5)
-        tn = np.clip(tn, tl, 1.0 - tl)
-        a[active], b[active], c[active] = aa, bb, cc
-        fa_[active], fb_[active], fc[active] = faa, fbb, fcc
-        t[active] = tn
-        x[active] = xm
-        converged[active] = done
-        active = active[~done]
+        tn = np.minimum(np.maximum(tn, tl), 1.0 - tl)
+        keep = ~done
+        a = np.where(keep, a_new, a)
+        b = np.where(keep, b_new, b)
+        c = np.where(keep, c_new, c)
+        fa_ = np.where(keep, fa_new, fa_)
+        fb_ = np.where(keep, fb_new, fb_)
+        fc = np.where(keep, fc_new, fc)
+        x = np.where(keep, xm, x)
+        t = tn
+        # Besides Chandrupatla's bracket test, stop when the newest two iterates are close and
+        # their secant slope puts the best point within xtol of the root (|f| / |f'| < xtol):
+        # this saves the iterations that only shrink the far side of the bracket.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            local = np.abs(a_new - c_new) < 1e-3
+            small = local & (np.abs(fm) * np.abs(a_new - c_new) < xtol * np.abs(fa_new - fc_new))
+        done = done | ((tl > 0.5) | (fm == 0.0)) | small | ~np.isfinite(ft)
+    converged = done & np.isfinite(x)
     return x, converged
 
 
+def _subset(const, idx):
+    return {k: (None if val is None else val[idx]) for k, val in const.items()}
+
+
 def solve_inflow(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades, airfoil,
-                 tip_loss=True, hub_loss=True, num_bracket_points=20, xtol=1e-13, maxiter=100,
+                 tip_loss=True, hub_loss=True, num_bracket_points=20, xtol=1e-12, maxiter=100,
                  where="BEMT"):
     """Solve Ning's residual for ``phi`` at every station at once.
 
     Per-station arrays have shape (num_nodes, num_radial), per-node arrays (num_nodes,).
+    Each quadrant (Ning's order, :data:`QUADRANTS`) is scanned on a grid of
+    ``num_bracket_points`` for the first sign change, for all unresolved stations in one
+    vectorized evaluation; the brackets are refined together by :func:`chandrupatla`.
     Complex inputs (complex step) are solved on the real part, then corrected by one Newton
     step on the complex residual, which gives the exact first-order imaginary part.
 
@@ -401,56 +446,56 @@ def solve_inflow(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_
         If some station has no bracket in any quadrant (message names node, station, inputs).
     """
     shape = np.shape(radii)
-    per_node = {"Rhub": Rhub, "Rtip": Rtip, "v": v, "omega": omega, "rho": rho, "mu": mu,
-                "c0": c0}
-    full = {"radii": radii, "chord": chord, "theta": theta}
-    full.update({k: np.broadcast_to(np.asarray(val)[:, None], shape)
-                 for k, val in per_node.items()})
-    flat = {k: np.real(np.asarray(val)).ravel() for k, val in full.items()}
-    m = flat["radii"].size
-    opts = dict(num_blades=num_blades, airfoil=airfoil, tip_loss=tip_loss, hub_loss=hub_loss)
+    args = dict(radii=radii, chord=chord, theta=theta)
+    for k, val in (("Rhub", Rhub), ("Rtip", Rtip), ("v", v), ("omega", omega), ("rho", rho),
+                   ("mu", mu), ("c0", c0)):
+        args[k] = np.broadcast_to(np.asarray(val)[:, None], shape)
+    is_complex = any(np.iscomplexobj(val) for val in args.values())
+    real = {k: np.real(val).ravel() for k, val in args.items()}
+    loss = dict(num_blades=num_blades, tip_loss=tip_loss, hub_loss=hub_loss)
+    const = station_constants(**real, **loss)
+    m = real["radii"].size
 
-    def resid(phi, idx):
-        sub = {k: val[idx] for k, val in flat.items()}
-        return bemt_residual(phi, **sub, **opts)
-
-    phi = np.full(m, np.nan)
+    phi = np.empty(m)
     unresolved = np.arange(m)
     for start, stop in QUADRANTS:
-        if unresolved.size == 0:
-            break
-        idx = unresolved
-        with np.errstate(all="ignore"):
-            found, xa, xb, fa, fb = first_bracket(lambda x: resid(x, idx), start, stop,
-                                                  num_bracket_points)
+        sub = const if unresolved.size == m else _subset(const, unresolved)
+
+        def resid(x, sub=sub):
+            with np.errstate(all="ignore"):
+                return residual_from_constants(x, sub, airfoil)
+
+        found, xa, xb, fa, fb = first_bracket(resid, start, stop, num_bracket_points)
         if not np.any(found):
             continue
-        sel = idx[found]
+        if not found.all():
+            sub = _subset(sub, found)
 
-        def f_sub(x, active, sel=sel):
-            with np.errstate(all="ignore"):
-                return resid(x, sel[active])
+            def resid(x, sub=sub):
+                with np.errstate(all="ignore"):
+                    return residual_from_constants(x, sub, airfoil)
 
-        root, ok = chandrupatla(f_sub, xa[found], xb[found], fa[found], fb[found], xtol=xtol,
-                                maxiter=maxiter)
-        good = ok & np.isfinite(root)
-        phi[sel[good]] = root[good]
-        unresolved = np.setdiff1d(unresolved, sel[good], assume_unique=True)
+            xa, xb, fa, fb = xa[found], xb[found], fa[found], fb[found]
+        root, ok = chandrupatla(resid, xa, xb, fa, fb, xtol=xtol, maxiter=maxiter)
+        sel = unresolved[found]
+        phi[sel[ok]] = root[ok]
+        unresolved = np.setdiff1d(unresolved, sel[ok], assume_unique=True)
+        if unresolved.size == 0:
+            break
     if unresolved.size:
         i, j = np.unravel_index(unresolved[0], shape)
-        vals = ", ".join(f"{k}={flat[k][unresolved[0]]:.6g}" for k in flat)
+        vals = ", ".join(f"{k}={real[k][unresolved[0]]:.6g}" for k in real)
         raise BEMTConvergenceError(
             f"{where}: no bracket of the BEMT residual at node {i}, station {j} "
             f"({unresolved.size} station(s) unresolved); inputs there: {vals}")
     phi = phi.reshape(shape)
 
-    if any(np.iscomplexobj(val) for val in list(full.values())):
+    if is_complex:
         # One Newton step on the complex residual: Im(phi) = -Im(R) / (dR/dphi).
-        real_inputs = {k: np.real(np.asarray(val)) for k, val in full.items()}
-        dual_phi = d.Dual(phi, np.ones((1,) + shape))
-        dR = bemt_residual(dual_phi, **real_inputs, **opts).g[0]
-        Rc = bemt_residual(phi.astype(complex), **full, **opts)
-        phi = phi - Rc / dR
+        const_r = station_constants(**{k: val.reshape(shape) for k, val in real.items()}, **loss)
+        dR = residual_from_constants(d.Dual(phi, np.ones((1,) + shape)), const_r, airfoil).g[0]
+        const_c = station_constants(**args, **loss)
+        phi = phi - residual_from_constants(phi.astype(complex), const_c, airfoil) / dR
     return phi
 
 
