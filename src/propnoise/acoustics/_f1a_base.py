@@ -47,7 +47,20 @@ class F1ASourceSumComp(om.ExplicitComponent):
         r, c = lay.xyz_pattern(lay.p_obs, lay.p_rows)
         self.declare_partials(out, "observer_position", rows=r, cols=c)
 
+    _geometry_keys = ("emission_time", "t", "radii", "omega", "v", "c0", "observer_position")
+
     def _geometry(self, inputs):
+        # compute_partials follows compute at the same point: reuse the trigonometry then.
+        key = [inputs[n] for n in self._geometry_keys]
+        cache = getattr(self, "_geometry_cache", None)
+        if cache is not None and all(np.array_equal(a, b) for a, b in zip(cache[0], key)):
+            return cache[1]
+        geo = self._compute_geometry(inputs)
+        if not np.iscomplexobj(geo[8]):
+            self._geometry_cache = ([np.array(a) for a in key], geo)
+        return geo
+
+    def _compute_geometry(self, inputs):
         o = self.options
         T, R, W, V, C, X, phase = _broadcast_source(
             inputs["t"], inputs["radii"], inputs["omega"], inputs["v"], inputs["c0"],

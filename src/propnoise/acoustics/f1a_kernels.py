@@ -131,32 +131,46 @@ def solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
     """
     T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
                                                 num_blades)
-    # Observer position relative to the hub at time t (x component only depends on motion).
-    if observer_motion == "with_hub":
-        Xx = X[0] + 0.0 * T
-    else:
-        Xx = X[0] - V * T
-    rho2 = X[1] ** 2 + X[2] ** 2
-    # Delay of a source sitting at the hub: (c^2 - v^2) s^2 - 2 v Xx s - |X|^2 = 0.
+    shape = np.broadcast_shapes(T.shape, R.shape, phase.shape)
+
+    def flat(a):
+        return np.ascontiguousarray(np.broadcast_to(a, shape)).ravel()
+
+    # Observer position relative to the hub at time t (only x depends on the motion).
+    Xx = X[0] + 0.0 * T if observer_motion == "with_hub" else X[0] - V * T
     a = C**2 - V**2
-    sigma = (V * Xx + np.sqrt((V * Xx) ** 2 + a * (Xx**2 + rho2))) / a
-    sigma = sigma + 0.0 * R + 0.0 * phase
-    # Round-off floor of the residual: a few ulps of the largest time involved.
-    tol = 32.0 * np.finfo(float).eps * (np.max(np.abs(np.real(sigma))) + np.max(np.abs(np.real(T))))
+    # Delay of a source sitting at the hub: (c^2 - v^2) s^2 - 2 v Xx s - |X|^2 = 0.
+    sigma_hub = (V * Xx + np.sqrt((V * Xx) ** 2 + a * (Xx**2 + X[1] ** 2 + X[2] ** 2))) / a
+    sigma = flat(sigma_hub)
+    Tf, Rf, Wf, Vf, icf = flat(T), flat(R), flat(W), flat(V), flat(1.0 / C)
+    Yf, Zf, Xxf = flat(X[1]), flat(X[2]), flat(Xx)
+    psi_t = Wf * Tf + flat(phase)  # azimuth at the observer time; psi = psi_t - W sigma
+    RWf = Rf * Wf
+    scale = np.max(np.abs(np.real(sigma))) + np.max(np.abs(np.real(Tf)))
+    # Round-off floor of the step: a few ulps of the largest time involved.
+    tol = 32.0 * np.finfo(float).eps * scale
+    step_prev = np.inf
     for _ in range(max_iter):
-        tau = T - sigma
-        wx, wr, wp, _, _ = local_vector(tau, T, R, W, V, X, phase, observer_motion)
-        dist = np.sqrt(wx**2 + wr**2 + wp**2)
-        q = (V * wx + R * W * wp) / dist  # source speed towards the observer
-        g = sigma - dist / C
-        dsigma = g / (1.0 - q / C)
+        psi = psi_t - Wf * sigma
+        cp, sp = np.cos(psi), np.sin(psi)
+        wr = Yf * cp + Zf * sp - Rf
+        wp = Zf * cp - Yf * sp
+        wx = Xxf + Vf * sigma
+        dist = np.sqrt(wx * wx + wr * wr + wp * wp)
+        # g = sigma - dist/c,  g' = 1 - M_r
+        dsigma = (sigma - dist * icf) / (1.0 - (Vf * wx + RWf * wp) * icf / dist)
         sigma = sigma - dsigma
-        if np.max(np.abs(dsigma)) <= tol:
+        step = np.max(np.abs(dsigma))
+        # Converged at round-off, or deep in the quadratic regime where the next step would be
+        # ~ step**2 / scale (below round-off once step < 1e-10 scale).
+        if step <= tol or (step <= 1e-10 * scale and step <= 1e-3 * step_prev):
             break
+        step_prev = step
     else:
         raise InputRangeError(
             "F1A emission-time solve did not converge (max Newton step "
             f"{np.max(np.abs(dsigma)):.3g} s); check that all sources are subsonic")
+    sigma = sigma.reshape(shape)
     return T - sigma
 
 
