@@ -87,9 +87,12 @@ class InflowComp(om.ImplicitComponent):
 
         diag, node_cols = station_sparsity(n, nr)
         self.declare_partials("phi", ("phi",) + STATION, rows=diag, cols=diag)
-        self.declare_partials("phi", NODE, rows=diag, cols=node_cols)
+        # Rhub/Rtip enter only through the loss factors.
+        node = [k for k in NODE if not ((k == "Rhub" and not self.options["hub_loss"])
+                                        or (k == "Rtip" and not self.options["tip_loss"]))]
+        self.declare_partials("phi", node, rows=diag, cols=node_cols)
         # Seed order of the dual evaluation in linearize.
-        self._seeds = ("phi",) + STATION + NODE
+        self._seeds = ("phi",) + STATION + tuple(node)
         self._dR_dphi = np.ones(n * nr)
 
     def _station_values(self, inputs, outputs):

@@ -77,7 +77,10 @@ class LoadsComp(om.ExplicitComponent):
         diag, node_cols = station_sparsity(n, nr)
         self.declare_partials("alpha", "theta", rows=diag, cols=diag, val=1.0)
         self.declare_partials("alpha", "phi", rows=diag, cols=diag, val=-1.0)
-        self._seeds = STATION + NODE
+        # Rhub/Rtip enter only through the loss factors.
+        self._seeds = STATION + tuple(
+            k for k in NODE if not ((k == "Rhub" and not self.options["hub_loss"])
+                                    or (k == "Rtip" and not self.options["tip_loss"])))
         self._fill = []
         for out in ("cl", "cd", "Np", "Tp"):
             wrt = COEF_INPUTS if out in ("cl", "cd") else self._seeds

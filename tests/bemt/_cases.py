@@ -1,0 +1,40 @@
+"""Shared test cases for the BEMT tests (not a test module)."""
+
+import numpy as np
+import openmdao.api as om
+
+from propnoise.airfoils import AnalyticAirfoil
+from propnoise.bemt import BEMTGroup, MeshComp
+
+#: An airfoil with lift-curve slope, camber, quadratic drag polar, Re scaling and
+#: compressibility, so every derivative path (alpha, Re, Mach) is exercised.
+AIRFOIL = AnalyticAirfoil(cl_alpha=5.8, alpha0=np.deg2rad(-2.0), cd0=0.009, cd1=-0.002,
+                          cd2=0.012, re_ref=5e5, re_exponent=0.2, prandtl_glauert=True)
+
+X57 = dict(num_blades=3, Rhub=0.15, Rtip=0.75, chord=0.10, theta_hub=np.deg2rad(65.0),
+           theta_tip=np.deg2rad(25.0), v=77.2, omega=236.0, rho=1.2238, mu=1.7893e-5,
+           c0=340.25)
+
+
+def x57_problem(num_nodes=1, num_radial=15, airfoil=AIRFOIL, with_mesh=True, mode="auto",
+                **group_opts):
+    """X-57-like propeller (3 blades, D 1.5 m, hub D 0.3 m, linear twist 65 -> 25 deg)."""
+    p = om.Problem(reports=False)
+    if with_mesh:
+        p.model.add_subsystem("mesh", MeshComp(num_nodes=num_nodes, num_radial=num_radial),
+                              promotes=["*"])
+    p.model.add_subsystem("bemt", BEMTGroup(num_nodes=num_nodes, num_radial=num_radial,
+                                            num_blades=X57["num_blades"], airfoil=airfoil,
+                                            **group_opts), promotes=["*"])
+    p.setup(force_alloc_complex=True, mode=mode)
+    frac = (np.arange(num_radial) + 0.5) / num_radial
+    p["Rhub"] = X57["Rhub"]
+    p["Rtip"] = X57["Rtip"]
+    if not with_mesh:
+        p["radii"] = X57["Rhub"] + (X57["Rtip"] - X57["Rhub"]) * frac
+        p["dradii"] = (X57["Rtip"] - X57["Rhub"]) / num_radial
+    p["chord"] = X57["chord"]
+    p["theta"] = X57["theta_hub"] + (X57["theta_tip"] - X57["theta_hub"]) * frac
+    for k in ("v", "omega", "rho", "mu", "c0"):
+        p[k] = X57[k]
+    return p
