@@ -11,6 +11,8 @@ from propnoise.acoustics.a_weighting import (
     a_weighting_db,
     a_weighting_db_derivative,
     dft_matrices,
+    harmonic_components,
+    harmonic_synthesis,
     harmonic_frequencies,
     harmonic_mean_squares,
     harmonic_mean_squares_jacobian,
@@ -104,13 +106,34 @@ def test_dft_matrices_reject_bad_sizes():
         dft_matrices(1, 1)
 
 
+@pytest.mark.parametrize("num_times", [9, 10])
+def test_fft_components_equal_cosine_sine_sums(num_times):
+    # The FFT route must equal the defining sums, for real and for complex (complex-step) input.
+    rng = np.random.default_rng(6)
+    p = rng.normal(size=(2, num_times)) + 1e-3j * rng.normal(size=(2, num_times))
+    cos, sin, _ = dft_matrices(num_times, num_times // 2)
+    for record in (p.real, p):
+        in_phase, quadrature = harmonic_components(record, num_times // 2)
+        np.testing.assert_allclose(in_phase, record @ cos.T, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(quadrature, record @ sin.T, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("num_times, num_bins", [(9, 4), (10, 5), (10, 3)])
+def test_harmonic_synthesis_is_the_transpose(num_times, num_bins):
+    rng = np.random.default_rng(7)
+    c, d = rng.normal(size=(2, 3, num_bins))
+    cos, sin, _ = dft_matrices(num_times, num_bins)
+    np.testing.assert_allclose(harmonic_synthesis(c, d, num_times), c @ cos + d @ sin,
+                               rtol=0, atol=1e-13)
+
+
 @pytest.mark.parametrize("num_times", [16, 17])
 def test_mean_squares_match_numpy_fft(num_times):
     # Independent reference: numpy's FFT and the one-sided mean-square convention.
     rng = np.random.default_rng(1)
     p = rng.normal(size=(3, 2, num_times))
     num_bins = num_times // 2
-    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_bins))
+    ms = harmonic_mean_squares(p, num_bins)
     spectrum = np.fft.rfft(p, axis=-1)[..., 1:num_bins + 1]
     expected = 2.0 * np.abs(spectrum) ** 2 / num_times**2
     if num_times % 2 == 0:
@@ -125,7 +148,7 @@ def test_pure_tone_gives_its_level_and_nothing_else(harmonic, phase):
     j = np.arange(num_times)
     p = 4.2 + amplitude * np.cos(2.0 * np.pi * harmonic * j / num_times + phase)
     nh = num_resolved_harmonics(num_times)
-    ms = harmonic_mean_squares(p, *dft_matrices(num_times, nh))
+    ms = harmonic_mean_squares(p, nh)
     spl = spl_db(ms)
     expected_level = 20.0 * np.log10(amplitude / np.sqrt(2.0) / P_REF)
     assert spl[harmonic - 1] == pytest.approx(expected_level, abs=1e-9)
@@ -141,16 +164,16 @@ def test_exactly_zero_harmonic_is_floored_not_minus_infinity():
     assert spl[0] == pytest.approx(-146.02, abs=0.01)
     assert np.isfinite(spl_db_derivative(np.array([0.0]))).all()
     # Through an exactly zero harmonic the chain-rule derivative is exactly zero, not NaN.
-    cos, sin, scale = dft_matrices(8, 3)
+    scale = dft_matrices(8, 3)[2]
     zero = np.zeros(8)
-    dspl = (spl_db_derivative(harmonic_mean_squares(zero, cos, sin, scale))[:, None]
-            * harmonic_mean_squares_jacobian(zero, cos, sin, scale))
+    dspl = (spl_db_derivative(harmonic_mean_squares(zero, 3))[:, None]
+            * harmonic_mean_squares_jacobian(zero, 3))
     assert np.all(dspl == 0.0)
     # A harmonic that is zero up to round-off (1e-16 Pa) has a large but bounded derivative:
     # |dSPL/dp_j| <= 10/ln10 * sqrt(scale/MS_FLOOR), since sqrt(ms)/(ms+floor) <= 1/(2 sqrt(floor)).
     p = np.cos(2.0 * np.pi * np.arange(8) / 8)  # harmonic 1 only
-    ms = harmonic_mean_squares(p, cos, sin, scale)
-    dspl = spl_db_derivative(ms)[:, None] * harmonic_mean_squares_jacobian(p, cos, sin, scale)
+    ms = harmonic_mean_squares(p, 3)
+    dspl = spl_db_derivative(ms)[:, None] * harmonic_mean_squares_jacobian(p, 3)
     bound = 10.0 / np.log(10.0) * np.sqrt(scale / MS_FLOOR)
     assert np.all(np.isfinite(dspl))
     assert np.all(np.abs(dspl) <= bound[:, None] * (1 + 1e-12))
@@ -163,7 +186,7 @@ def test_parseval_without_nyquist_component_resolved_harmonics_suffice():
     # Random harmonics 1..11 only (no Nyquist component) plus a mean.
     p = 3.0 + sum(rng.normal() * np.cos(2 * np.pi * m * j / num_times + rng.uniform(0, 6))
                   for m in range(1, 12))
-    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_resolved_harmonics(num_times)))
+    ms = harmonic_mean_squares(p, num_resolved_harmonics(num_times))
     assert ms.sum() == pytest.approx(np.mean((p - p.mean()) ** 2), rel=1e-12)
 
 
@@ -172,7 +195,7 @@ def test_parseval_all_bins_for_arbitrary_signal(num_times):
     # Including the Nyquist bin (even N), bins 1..N//2 carry the whole fluctuation energy.
     rng = np.random.default_rng(3)
     p = rng.normal(size=(4, num_times)) + 10.0
-    ms = harmonic_mean_squares(p, *dft_matrices(num_times, num_times // 2))
+    ms = harmonic_mean_squares(p, num_times // 2)
     np.testing.assert_allclose(ms.sum(axis=-1), np.mean((p - p.mean(-1, keepdims=True)) ** 2,
                                                          axis=-1), rtol=1e-12)
 
@@ -181,13 +204,12 @@ def test_mean_square_jacobian_against_complex_step():
     rng = np.random.default_rng(4)
     num_times = 10
     p = rng.normal(size=(2, num_times))
-    mats = dft_matrices(num_times, num_times // 2)
-    jac = harmonic_mean_squares_jacobian(p, *mats)
+    jac = harmonic_mean_squares_jacobian(p, num_times // 2)
     h = 1e-30
     for j in range(num_times):
         dp = np.zeros(num_times, dtype=complex)
         dp[j] = 1j * h
-        cs = np.imag(harmonic_mean_squares(p + dp, *mats)) / h
+        cs = np.imag(harmonic_mean_squares(p + dp, num_times // 2)) / h
         np.testing.assert_allclose(jac[..., j], cs, rtol=1e-12, atol=1e-14)
 
 

@@ -159,7 +159,7 @@ def test_check_partials_complex_step(num_times, options):
     assert_check_partials(data, atol=1e-9, rtol=1e-9)
 
 
-@pytest.mark.filterwarnings("ignore:.*has zero derivatives")  # zeros are the expected result
+@pytest.mark.filterwarnings("ignore::openmdao.utils.om_warnings.DerivativesWarning")  # zeros expected
 def test_check_partials_of_silence_are_exact_zeros():
     # Every harmonic exactly zero: levels sit on the -146 dB floor, derivatives are exactly 0.
     prob = _problem(num_nodes=2, num_times=10)

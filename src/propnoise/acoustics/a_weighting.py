@@ -3,9 +3,11 @@
 This module holds the numerics behind :class:`propnoise.acoustics.harmonics_comp.HarmonicsComp`:
 
 * the IEC 61672-1 frequency weighting A(f) in dB and its derivative dA/df;
-* the mean-square pressure of each blade-passing harmonic of a periodic record, from a discrete
-  Fourier transform written as real cosine/sine matrices (so the derivative with respect to the
-  pressure samples is exact and cheap);
+* the mean-square pressure of each blade-passing harmonic of a periodic record, from the
+  discrete Fourier transform. The transform is linear, so each mean square is a quadratic form
+  in the samples with an exact derivative: the real cosine/sine matrices of
+  :func:`dft_matrices` give the Jacobian rows, while values and chain-rule products are
+  evaluated by FFT (:func:`harmonic_components`, :func:`harmonic_synthesis`) in O(N log N);
 * sound pressure levels of those mean squares and the A-weighted overall level.
 
 Record convention
@@ -129,6 +131,21 @@ def num_resolved_harmonics(num_times):
     return (int(num_times) - 1) // 2
 
 
+def mean_square_scale(num_times, num_bins):
+    """Mean square per |P_m|**2 of bins m = 1..num_bins: 2/N**2, or 1/N**2 for m = N/2."""
+    _check_bin_count(num_times, num_bins)
+    m = np.arange(1, int(num_bins) + 1)
+    return np.where(2 * m == int(num_times), 1.0, 2.0) / int(num_times) ** 2
+
+
+def _check_bin_count(num_times, num_bins):
+    if int(num_times) < 2:
+        raise ValueError(f"num_times must be >= 2; got {num_times}")
+    if not 1 <= int(num_bins) <= int(num_times) // 2:
+        raise ValueError(f"num_bins must be in [1, num_times // 2 = {int(num_times) // 2}]; "
+                         f"got {num_bins}")
+
+
 def dft_matrices(num_times, num_bins):
     """Real DFT matrices and mean-square scales for bins m = 1..num_bins.
 
@@ -152,54 +169,111 @@ def dft_matrices(num_times, num_bins):
     ValueError
         If the sizes are out of range.
     """
+    scale = mean_square_scale(num_times, num_bins)
     num_times = int(num_times)
-    num_bins = int(num_bins)
-    if num_times < 2:
-        raise ValueError(f"num_times must be >= 2; got {num_times}")
-    if not 1 <= num_bins <= num_times // 2:
-        raise ValueError(f"num_bins must be in [1, num_times // 2 = {num_times // 2}]; "
-                         f"got {num_bins}")
-    m = np.arange(1, num_bins + 1)
+    m = np.arange(1, int(num_bins) + 1)
     j = np.arange(num_times)
     # Reduce m*j modulo N in integers first so the angles are exact multiples of 2*pi/N.
     angle = (2.0 * np.pi / num_times) * (np.outer(m, j) % num_times)
-    scale = np.where(2 * m == num_times, 1.0, 2.0) / num_times**2
     return np.cos(angle), np.sin(angle), scale
 
 
-def harmonic_mean_squares(p, cos_matrix, sin_matrix, scale):
-    """Mean-square pressure of each harmonic of periodic records.
+def harmonic_components(p, num_bins):
+    """In-phase and quadrature sums of bins m = 1..num_bins by FFT, O(N log N).
+
+    in_phase_m = sum_j p_j cos(2 pi m j / N) and quadrature_m = sum_j p_j sin(2 pi m j / N), the
+    same as ``cos_matrix @ p`` and ``sin_matrix @ p`` of :func:`dft_matrices`.
+
+    Complex-step safe: a complex ``p`` is transformed as its real and imaginary parts separately
+    (the map has real coefficients). A complex FFT of the whole would mix the O(1) real signal
+    with the O(1e-40) perturbation inside its butterflies and lose the perturbation to round-off.
+
+    Parameters
+    ----------
+    p : array_like, shape (..., N)
+        Samples [Pa].
+    num_bins : int
+        Highest bin, <= N // 2.
+
+    Returns
+    -------
+    in_phase, quadrature : ndarray, shape (..., num_bins)
+    """
+    p = np.asarray(p)
+    if np.iscomplexobj(p):
+        real_in, real_quad = harmonic_components(p.real, num_bins)
+        imag_in, imag_quad = harmonic_components(p.imag, num_bins)
+        return real_in + 1j * imag_in, real_quad + 1j * imag_quad
+    # rfft bin m is sum_j p_j (cos - i sin)(2 pi m j / N).
+    spectrum = np.fft.rfft(p, axis=-1)[..., 1:num_bins + 1]
+    return spectrum.real, -spectrum.imag
+
+
+def harmonic_synthesis(cos_coefficients, sin_coefficients, num_times):
+    """sum_m c_m cos(2 pi m j / N) + d_m sin(2 pi m j / N) for j = 0..N-1, m = 1..M, by FFT.
+
+    The transpose of :func:`harmonic_components`; the chain rule of a function of the
+    components back to the samples uses it. Complex coefficients are handled part by part.
+
+    Parameters
+    ----------
+    cos_coefficients, sin_coefficients : array_like, shape (..., M)
+        Coefficients c_m, d_m of bins 1..M, M <= N // 2.
+    num_times : int
+        N.
+
+    Returns
+    -------
+    ndarray, shape (..., N)
+    """
+    c = np.asarray(cos_coefficients)
+    d = np.asarray(sin_coefficients)
+    if np.iscomplexobj(c) or np.iscomplexobj(d):
+        return (harmonic_synthesis(c.real, d.real, num_times)
+                + 1j * harmonic_synthesis(c.imag, d.imag, num_times))
+    num_bins = c.shape[-1]
+    spectrum = np.zeros(c.shape[:-1] + (num_times // 2 + 1,), dtype=complex)
+    # N * irfft(X) = X_0 + 2 sum_{0<k<N/2} Re(X_k e^{i theta k j}) + Re(X_{N/2}) (-1)^j, and
+    # Re((c - i d) e^{i theta}) = c cos + d sin; the Nyquist bin (no sine) is not doubled.
+    spectrum[..., 1:num_bins + 1] = 0.5 * (c - 1j * d)
+    if 2 * num_bins == num_times:
+        spectrum[..., num_bins] = c[..., -1]
+    return num_times * np.fft.irfft(spectrum, n=num_times, axis=-1)
+
+
+def harmonic_mean_squares(p, num_bins):
+    """Mean-square pressure of harmonics 1..num_bins of periodic records [Pa**2].
 
     Parameters
     ----------
     p : array_like, shape (..., N)
         Pressure [Pa] over one period, N uniform samples, no endpoint.
-    cos_matrix, sin_matrix, scale
-        From :func:`dft_matrices` with the same N.
+    num_bins : int
+        Highest bin, 1 <= num_bins <= N // 2 (N // 2 includes the Nyquist bin when N is even).
 
     Returns
     -------
     ndarray, shape (..., num_bins)
-        Mean square of harmonics 1..num_bins [Pa**2].
     """
     p = np.asarray(p)
-    in_phase = p @ cos_matrix.T
-    quadrature = p @ sin_matrix.T
+    scale = mean_square_scale(p.shape[-1], num_bins)
+    in_phase, quadrature = harmonic_components(p, num_bins)
     # Products, not abs(), keep this complex-step safe.
     return scale * (in_phase * in_phase + quadrature * quadrature)
 
 
-def harmonic_mean_squares_jacobian(p, cos_matrix, sin_matrix, scale):
+def harmonic_mean_squares_jacobian(p, num_bins):
     """Derivative of :func:`harmonic_mean_squares` with respect to the samples.
 
     Returns
     -------
     ndarray, shape (..., num_bins, N)
-        d ms_m / d p_j [Pa]; each record's block depends only on its own samples.
+        d ms_m / d p_j = 2 scale_m (in_phase_m cos_mj + quadrature_m sin_mj) [Pa]; each record's
+        block depends only on its own samples.
     """
     p = np.asarray(p)
-    in_phase = p @ cos_matrix.T
-    quadrature = p @ sin_matrix.T
+    cos_matrix, sin_matrix, scale = dft_matrices(p.shape[-1], num_bins)
+    in_phase, quadrature = harmonic_components(p, num_bins)
     return (2.0 * scale[:, None]) * (in_phase[..., :, None] * cos_matrix
                                      + quadrature[..., :, None] * sin_matrix)
 
@@ -279,7 +353,8 @@ def a_weighted_level_partials(mean_square, frequency):
 __all__ = [
     "P_REF", "MS_FLOOR", "A_WEIGHTING_F1", "A_WEIGHTING_F2", "A_WEIGHTING_F3", "A_WEIGHTING_F4",
     "A_WEIGHTING_A1000", "a_weighting_db", "a_weighting_db_derivative", "num_resolved_harmonics",
-    "dft_matrices", "harmonic_mean_squares", "harmonic_mean_squares_jacobian",
+    "mean_square_scale", "dft_matrices", "harmonic_components", "harmonic_synthesis",
+    "harmonic_mean_squares", "harmonic_mean_squares_jacobian",
     "harmonic_frequencies", "spl_db", "spl_db_derivative", "a_weighted_level",
     "a_weighted_level_partials",
 ]

@@ -7,7 +7,10 @@ from propnoise.acoustics.a_weighting import (
     a_weighted_level,
     a_weighted_level_partials,
     dft_matrices,
+    harmonic_components,
     harmonic_frequencies,
+    harmonic_synthesis,
+    mean_square_scale,
     num_resolved_harmonics,
     spl_db,
     spl_db_derivative,
@@ -108,7 +111,9 @@ class HarmonicsComp(om.ExplicitComponent):
         nn, no, nt, nh = self._validated_sizes()
         self._num_harmonics = nh
         self._num_bins = nt // 2  # every bin above DC, for oaspl_a
-        self._cos, self._sin, self._scale = dft_matrices(nt, self._num_bins)
+        self._scale = mean_square_scale(nt, self._num_bins)
+        # Jacobian rows of the reported harmonics only; values use the FFT.
+        self._cos, self._sin, _ = dft_matrices(nt, nh)
         # d f_m / d omega
         self._df_domega = self.options["num_blades"] * np.arange(1, self._num_bins + 1) / (
             2.0 * np.pi)
@@ -142,8 +147,7 @@ class HarmonicsComp(om.ExplicitComponent):
         check_finite("p", inputs["p"], where=where)
 
     def _mean_squares(self, p):
-        in_phase = p @ self._cos.T
-        quadrature = p @ self._sin.T
+        in_phase, quadrature = harmonic_components(p, self._num_bins)
         return in_phase, quadrature, self._scale * (in_phase * in_phase + quadrature * quadrature)
 
     def compute(self, inputs, outputs):
@@ -159,15 +163,16 @@ class HarmonicsComp(om.ExplicitComponent):
 
         # d ms_m / d p_j = 2 scale_m (Re_m cos_mj + Im'_m sin_mj), only for the reported bins.
         two_scale = 2.0 * self._scale[:nh, None]
-        dms_dp = two_scale * (in_phase[..., :nh, None] * self._cos[:nh]
-                              + quadrature[..., :nh, None] * self._sin[:nh])
+        dms_dp = two_scale * (in_phase[..., :nh, None] * self._cos
+                              + quadrature[..., :nh, None] * self._sin)
         partials["spl_harmonics", "p"] = (
             spl_db_derivative(ms[..., :nh])[..., None] * dms_dp).ravel()
 
         freq = harmonic_frequencies(inputs["omega"], self.options["num_blades"], self._num_bins)
         dlevel_dms, dlevel_df = a_weighted_level_partials(ms, freq[:, None, :])
-        # Chain through ms without forming the (bins x times) block: sum_m dL/dms_m dms_m/dp_j.
+        # Chain through ms without forming the (bins x times) block: sum_m dL/dms_m dms_m/dp_j
+        # is a harmonic synthesis, done by inverse FFT.
         weighted = 2.0 * dlevel_dms * self._scale
-        partials["oaspl_a", "p"] = ((weighted * in_phase) @ self._cos
-                                    + (weighted * quadrature) @ self._sin).ravel()
+        partials["oaspl_a", "p"] = harmonic_synthesis(weighted * in_phase, weighted * quadrature,
+                                                      self.options["num_times"]).ravel()
         partials["oaspl_a", "omega"] = (dlevel_df @ self._df_domega).ravel()
