@@ -54,8 +54,9 @@ def test_pure_tone_level_at_its_harmonic_only():
     amplitude = {0: 1.5, 1: 0.02}  # Pa, per observer
     prob = _problem(num_nodes=1, num_observers=2, num_times=num_times, num_blades=num_blades)
     prob.set_val("omega", [omega])
-    prob.set_val("p", np.stack([_record(omega, num_blades, num_times, {2: (amplitude[0], 0.3)}, 7.0),
-                                _record(omega, num_blades, num_times, {9: (amplitude[1], -1.0)})])[None])
+    records = [_record(omega, num_blades, num_times, {2: (amplitude[0], 0.3)}, 7.0),
+               _record(omega, num_blades, num_times, {9: (amplitude[1], -1.0)})]
+    prob.set_val("p", np.stack(records)[None])
     prob.run_model()
     spl = prob.get_val("spl_harmonics")[0]
     for obs, harmonic in [(0, 2), (1, 9)]:
@@ -159,7 +160,8 @@ def test_check_partials_complex_step(num_times, options):
     assert_check_partials(data, atol=1e-9, rtol=1e-9)
 
 
-@pytest.mark.filterwarnings("ignore::openmdao.utils.om_warnings.DerivativesWarning")  # zeros expected
+# The all-zero Jacobian is the expected result here, so OpenMDAO's warning about it is noise.
+@pytest.mark.filterwarnings("ignore::openmdao.utils.om_warnings.DerivativesWarning")
 def test_check_partials_of_silence_are_exact_zeros():
     # Every harmonic exactly zero: levels sit on the -146 dB floor, derivatives are exactly 0.
     prob = _problem(num_nodes=2, num_times=10)

@@ -161,7 +161,7 @@ class HarmonicsComp(om.ExplicitComponent):
         nh = self._num_harmonics
         in_phase, quadrature, ms = self._mean_squares(inputs["p"])
 
-        # d ms_m / d p_j = 2 scale_m (Re_m cos_mj + Im'_m sin_mj), only for the reported bins.
+        # d ms_m / d p_j = 2 scale_m (in_phase_m cos_mj + quadrature_m sin_mj), reported bins only.
         two_scale = 2.0 * self._scale[:nh, None]
         dms_dp = two_scale * (in_phase[..., :nh, None] * self._cos
                               + quadrature[..., :nh, None] * self._sin)
