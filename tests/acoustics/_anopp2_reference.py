@@ -1,0 +1,74 @@
+"""Locate and read the NASA ANOPP2 reference time histories (shared/reference/anopp2).
+
+The folder is looked up as ``$PROPNOISE_SHARED_DIR/reference/anopp2`` when that variable is
+set, otherwise as the repository root's sibling ``../shared/reference/anopp2``. Tests skip with
+a clear reason where it is absent (the data are not shipped with the project).
+"""
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+NUM_BLADES = 2
+AREA_COEFFICIENT = 0.064
+RHO = 1.226
+C0 = 340.0
+V = 5.0
+OBSERVER = (0.0, 0.0, -30.48)
+RPMS = tuple(200 * k for k in range(1, 12))
+
+
+def anopp2_dir():
+    env = os.environ.get("PROPNOISE_SHARED_DIR")
+    if env:
+        base = Path(env)
+    else:
+        base = Path(__file__).resolve().parents[2] / ".." / "shared"
+    return (base / "reference" / "anopp2").resolve()
+
+
+def require_anopp2():
+    d = anopp2_dir()
+    if not (d / "rotor_geometry_and_loads.csv").is_file():
+        pytest.skip(f"ANOPP2 reference data not found at {d} (set PROPNOISE_SHARED_DIR to the "
+                    "folder holding reference/anopp2 to run this validation)")
+    return d
+
+
+def rotor(rpm):
+    """Geometry and loads of the reference rotor at ``rpm``: dict of (1, 30) arrays."""
+    d = require_anopp2()
+    geo = np.genfromtxt(d / "rotor_geometry_and_loads.csv", delimiter=",", names=True)
+    return {
+        "radii": geo["r_m"][None, :],
+        "dradii": geo["dr_m"][None, :],
+        "chord": geo["chord_m"][None, :],
+        "Np": geo[f"Np_{rpm}rpm"][None, :],
+        "Tp": geo[f"Tp_{rpm}rpm"][None, :],
+        "omega": np.array([rpm * np.pi / 30.0]),
+    }
+
+
+def record(rpm, observer_motion):
+    """ANOPP2 (t [s], p_thickness [Pa], p_loading [Pa]) at ``rpm``."""
+    d = require_anopp2()
+    prefix = "anopp2_const_vel_omega" if observer_motion == "with_hub" else "anopp2_omega"
+    data = np.loadtxt(d / f"{prefix}{rpm // 200:02d}.csv", delimiter=",")
+    return data[:, 0], data[:, 1], data[:, 2]
+
+
+def periodic_mean_square(t, p, period, num_harmonics=64):
+    """Mean square of the fluctuation of a periodic record sampled at arbitrary times.
+
+    Least-squares fit of a Fourier series of the period (the samples need not cover a whole
+    number of periods), then Parseval: sum over harmonics of (a_m**2 + b_m**2)/2.
+    """
+    m = np.arange(1, num_harmonics + 1)
+    arg = 2.0 * np.pi * np.outer(t, m) / period
+    basis = np.hstack([np.ones((t.size, 1)), np.cos(arg), np.sin(arg)])
+    coef, *_ = np.linalg.lstsq(basis, p, rcond=None)
+    a, b = coef[1:num_harmonics + 1], coef[num_harmonics + 1:]
+    resid = p - basis @ coef
+    return 0.5 * np.sum(a * a + b * b), np.max(np.abs(resid)) / np.ptp(p)
