@@ -1,0 +1,97 @@
+"""ISA troposphere kernel and component against published standard-atmosphere tables."""
+
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials
+
+from propnoise.atmosphere import ISAAtmosphereComp, isa_troposphere
+from propnoise.errors import InputRangeError
+
+# ICAO standard atmosphere (geopotential altitude): sea level and the tropopause.
+# (h [m], T [K], p [Pa], rho [kg/m^3], a [m/s], mu [Pa s])
+ICAO_GEOPOTENTIAL = [
+    (0.0, 288.15, 101325.0, 1.2250, 340.294, 1.7894e-5),
+    (11000.0, 216.65, 22632.0, 0.36392, 295.07, 1.4216e-5),
+]
+# U.S. Standard Atmosphere 1976 tables, tabulated by *geometric* altitude z.
+USSA76_GEOMETRIC = [
+    (1000.0, 281.651, 89876.0, 1.1117, 336.43, 1.7579e-5),
+    (5000.0, 255.676, 54048.0, 0.73643, 320.55, 1.6282e-5),
+    (10000.0, 223.252, 26500.0, 0.41351, 299.53, 1.4577e-5),
+]
+EARTH_RADIUS_USSA76 = 6356766.0  # m, for geometric -> geopotential altitude
+
+
+def _check_row(h, T, p, rho, a, mu):
+    s = isa_troposphere(np.array([h]))
+    np.testing.assert_allclose(s.temperature, T, rtol=2e-5)
+    np.testing.assert_allclose(s.pressure, p, rtol=2e-4)
+    np.testing.assert_allclose(s.rho, rho, rtol=2e-4)
+    np.testing.assert_allclose(s.c0, a, rtol=1e-4)
+    np.testing.assert_allclose(s.mu, mu, rtol=3e-4)
+
+
+@pytest.mark.parametrize("row", ICAO_GEOPOTENTIAL)
+def test_icao_table(row):
+    _check_row(*row)
+
+
+@pytest.mark.parametrize("row", USSA76_GEOMETRIC)
+def test_ussa76_table(row):
+    z = row[0]
+    h = EARTH_RADIUS_USSA76 * z / (EARTH_RADIUS_USSA76 + z)
+    _check_row(h, *row[1:])
+
+
+def test_derivatives_match_complex_step():
+    h = np.linspace(-1500.0, 10500.0, 7)
+    s = isa_troposphere(h)
+    step = 1e-30
+    sc = isa_troposphere(h + 1j * step)
+    np.testing.assert_allclose(s.drho_dh, sc.rho.imag / step, rtol=1e-12)
+    np.testing.assert_allclose(s.dc0_dh, sc.c0.imag / step, rtol=1e-12)
+    np.testing.assert_allclose(s.dmu_dh, sc.mu.imag / step, rtol=1e-12)
+
+
+@pytest.mark.parametrize("bad", [-2500.0, 11000.5, np.nan, np.inf])
+def test_altitude_outside_troposphere_rejected(bad):
+    with pytest.raises(InputRangeError, match="altitude"):
+        isa_troposphere(np.array([0.0, bad]))
+
+
+def _problem(n):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("atm", ISAAtmosphereComp(num_nodes=n), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    return prob
+
+
+def test_component_values_and_partials():
+    n = 5
+    prob = _problem(n)
+    prob.set_val("altitude", np.array([0.0, 1000.0, 3000.0, 7000.0, 10000.0]), units="m")
+    prob.run_model()
+    np.testing.assert_allclose(prob.get_val("rho")[0], 1.225, rtol=1e-5)
+    np.testing.assert_allclose(prob.get_val("c0")[0], 340.294, rtol=1e-5)
+    np.testing.assert_allclose(prob.get_val("mu")[0], 1.7894e-5, rtol=1e-4)
+    # altitude in ft goes through OpenMDAO's unit conversion
+    prob.set_val("altitude", 5000.0 / 0.3048 * np.ones(n), units="ft")
+    prob.run_model()
+    np.testing.assert_allclose(prob.get_val("rho"), 0.73612, rtol=1e-4)
+    data = prob.check_partials(method="cs", out_stream=None)
+    assert_check_partials(data, atol=1e-12, rtol=1e-10)
+
+
+def test_component_rejects_bad_altitude_during_run():
+    prob = _problem(2)
+    prob.set_val("altitude", np.array([0.0, 12000.0]))
+    with pytest.raises(om.AnalysisError, match="altitude"):
+        prob.run_model()
+
+
+def test_bad_num_nodes():
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("atm", ISAAtmosphereComp(num_nodes=0))
+    with pytest.raises(ValueError, match="num_nodes"):
+        prob.setup()
