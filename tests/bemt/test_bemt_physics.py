@@ -1,0 +1,159 @@
+"""Physics of the BEMT solution: momentum balance, ideal efficiency, zero-lift pitch, losses."""
+
+import numpy as np
+import pytest
+
+from propnoise.airfoils import AnalyticAirfoil
+from propnoise.bemt import kernels
+from _cases import AIRFOIL, X57, x57_problem
+
+
+def test_solution_satisfies_blade_element_and_momentum_balances():
+    """At the solution, element forces equal momentum-theory thrust and torque (times F).
+
+    The relative speed is recovered from the force magnitude only:
+    ``W^2 = 2 sqrt(Np^2 + Tp^2) / (rho c sqrt(cl^2 + cd^2))``; with ``u = W sin(phi)`` (axial)
+    and ``w = W cos(phi)`` (tangential), annulus momentum gives
+    ``B Np = 4 pi r rho F u (u - V)`` and ``B Tp = 4 pi r rho F u (Omega r - w)``.
+    """
+    for tip, hub in ((False, False), (True, True)):
+        p = x57_problem(num_nodes=2, tip_loss=tip, hub_loss=hub)
+        p["v"] = [77.2, 30.0]
+        p["omega"] = [236.0, 180.0]
+        p.run_model()
+        r, c, phi = p["radii"], p["chord"], p["phi"]
+        Np, Tp, cl, cd = p["Np"], p["Tp"], p["cl"], p["cd"]
+        rho = p["rho"][:, None]
+        W2 = 2 * np.hypot(Np, Tp) / (rho * c * np.hypot(cl, cd))
+        W = np.sqrt(W2)
+        u, w = W * np.sin(phi), W * np.cos(phi)
+        F = kernels.prandtl_loss(phi, r, p["Rhub"][:, None], p["Rtip"][:, None], 3, tip, hub)
+        V = p["v"][:, None]
+        Vy = p["omega"][:, None] * r
+        np.testing.assert_allclose(3 * Np, 4 * np.pi * r * rho * F * u * (u - V), rtol=1e-9)
+        np.testing.assert_allclose(3 * Tp, 4 * np.pi * r * rho * F * u * (Vy - w), rtol=1e-9)
+
+
+def _ideal_efficiency(T, V, rho, R):
+    return 2.0 / (1.0 + np.sqrt(1.0 + T / (0.5 * rho * V**2 * np.pi * R**2)))
+
+
+def test_efficiency_below_actuator_disk_ideal():
+    rng = np.random.default_rng(2024)
+    n = 40
+    p = x57_problem(num_nodes=n)
+    p["v"] = rng.uniform(10.0, 110.0, n)
+    p["omega"] = rng.uniform(150.0, 320.0, n)
+    p["chord"] = rng.uniform(0.04, 0.18, (n, 1)) * np.ones(15)
+    offset = rng.uniform(-0.2, 0.2, (n, 1))
+    frac = (np.arange(15) + 0.5) / 15
+    p["theta"] = X57["theta_hub"] + (X57["theta_tip"] - X57["theta_hub"]) * frac + offset
+    p.run_model()
+    T, eta = p["thrust"], p["efficiency"]
+    ideal = _ideal_efficiency(T, p["v"], p["rho"], p["Rtip"])
+    thrusting = T > 0
+    assert thrusting.sum() > 20
+    assert np.all(eta[thrusting] < ideal[thrusting])
+    assert np.all(eta[thrusting] > 0)
+
+
+@pytest.mark.parametrize("v", [0.0, 30.0])
+def test_thrust_vanishes_as_pitch_approaches_zero_lift(v):
+    """Drag-free section: thrust -> 0 as theta -> (zero-lift angle + geometric inflow)."""
+    alpha0 = np.deg2rad(-3.0)
+    af = AnalyticAirfoil(cl_alpha=2 * np.pi, alpha0=alpha0, cd0=0.0)
+    p = x57_problem(airfoil=af)
+    p["v"] = v
+    p.run_model()
+    r = p["radii"][0]
+    zero_lift = alpha0 + np.arctan(v / (X57["omega"] * r))
+
+    def thrust(delta):
+        p["theta"] = zero_lift + delta
+        p.run_model()
+        return p["thrust"][0], p["torque"][0]
+
+    T_big, _ = thrust(0.1)
+    T_small, Q_small = thrust(1e-4)
+    assert T_big > 100.0
+    assert 0.0 < T_small < 1e-3 * T_big
+    assert 0.0 < Q_small
+    if v > 0:
+        # Linear in delta near zero lift, and exactly zero at it (the uninduced root).
+        T_half, _ = thrust(5e-5)
+        assert T_half / T_small == pytest.approx(0.5, rel=2e-3)
+        T0, Q0 = thrust(0.0)
+        assert abs(T0) < 1e-9 * T_big and abs(Q0) < 1e-9 * T_big
+        np.testing.assert_allclose(p["phi"][0], np.arctan(v / (X57["omega"] * r)), atol=1e-11)
+    else:
+        # Hover: thrust ~ delta**2 (induced velocity ~ delta).
+        T_half, _ = thrust(5e-5)
+        assert T_half / T_small == pytest.approx(0.25, rel=0.05)
+
+
+def test_loss_factors_vanish_at_hub_and_tip():
+    B, Rhub, Rtip = 3, 0.15, 0.75
+    phi = np.array([0.05, 0.3, 1.0, -0.4])[:, None]
+    r_tip = Rtip - np.array([1e-3, 1e-6, 1e-9])
+    r_hub = Rhub + np.array([1e-3, 1e-6, 1e-9])
+    F_tip = kernels.prandtl_loss(phi, r_tip, Rhub, Rtip, B)
+    F_hub = kernels.prandtl_loss(phi, r_hub, Rhub, Rtip, B)
+    # Both tend to zero (like sqrt of the distance) and decrease monotonically toward the edge.
+    assert np.all(F_tip[:, -1] < 1e-3) and np.all(F_hub[:, -1] < 1e-3)
+    assert np.all(np.diff(F_tip, axis=1) < 0) and np.all(np.diff(F_hub, axis=1) < 0)
+    mid = kernels.prandtl_loss(phi, 0.45, Rhub, Rtip, B)
+    assert np.all((mid > 0.0) & (mid <= 1.0))
+    # Switched off, the factors are exactly 1; each switch removes only its own factor.
+    assert np.all(kernels.prandtl_loss(phi, r_tip, Rhub, Rtip, B, False, False) == 1.0)
+    assert np.all(kernels.prandtl_loss(phi, r_tip, Rhub, Rtip, B, False, True) > 0.99)
+    assert np.all(kernels.prandtl_loss(phi, r_hub, Rhub, Rtip, B, True, False) > 0.99)
+
+
+def test_loads_vanish_toward_tip_with_tip_loss():
+    """With the tip loss on, Np falls steeply over the outer stations of a fine mesh."""
+    p = x57_problem(num_radial=60)
+    p.run_model()
+    Np = p["Np"][0]
+    assert np.all(np.diff(Np[-8:]) < 0)
+    assert Np[-1] < 0.4 * Np.max()
+    p_off = x57_problem(num_radial=60, tip_loss=False)
+    p_off.run_model()
+    assert p_off["Np"][0, -1] > 2 * Np[-1]
+
+
+def test_nodes_solved_together_equal_nodes_solved_alone():
+    v = np.array([77.2, 50.0, 0.0])
+    om_ = np.array([236.0, 260.0, 200.0])
+    p = x57_problem(num_nodes=3)
+    p["v"], p["omega"] = v, om_
+    p.run_model()
+    for i in range(3):
+        q = x57_problem(num_nodes=1)
+        q["v"], q["omega"] = v[i], om_[i]
+        q.run_model()
+        for name in ("phi", "Np", "Tp", "thrust", "torque", "power"):
+            np.testing.assert_allclose(p[name][i], q[name][0], rtol=1e-10, atol=1e-12)
+
+
+def test_trapezoid_equals_numpy_trapezoid_with_zero_end_loads():
+    p = x57_problem(integration="trapezoid")
+    p.run_model()
+    r = np.concatenate([[X57["Rhub"]], p["radii"][0], [X57["Rtip"]]])
+    Np = np.concatenate([[0.0], p["Np"][0], [0.0]])
+    Tp = np.concatenate([[0.0], p["Tp"][0], [0.0]])
+    assert p["thrust"][0] == pytest.approx(3 * np.trapezoid(Np, r), rel=1e-13)
+    assert p["torque"][0] == pytest.approx(3 * np.trapezoid(Tp * r, r), rel=1e-13)
+
+
+def test_residual_is_zero_and_root_is_in_first_quadrant():
+    p = x57_problem(num_nodes=1)
+    p.run_model()
+    phi = p["phi"]
+    assert np.all((phi > 0) & (phi < np.pi / 2))
+    vals = {k: p[k] for k in ("radii", "chord", "theta")}
+    vals.update({k: p[k][:, None] for k in ("Rhub", "Rtip", "v", "omega", "rho", "mu", "c0")})
+    R = kernels.bemt_residual(phi, **vals, num_blades=3, airfoil=AIRFOIL)
+    assert np.max(np.abs(R)) < 1e-11
+    # alpha = theta - phi and positive power absorbed at cruise.
+    np.testing.assert_allclose(p["alpha"], p["theta"] - phi, rtol=0, atol=1e-15)
+    assert p["power"][0] == pytest.approx(p["torque"][0] * X57["omega"], rel=1e-14)

@@ -1,0 +1,210 @@
+"""Random designs around the X-57 case, bad inputs, bad options, and the no-bracket error."""
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from propnoise.airfoils import AnalyticAirfoil
+from propnoise.airfoils.protocol import AirfoilCoefficients
+from propnoise.bemt import (BEMTConvergenceError, BEMTGroup, InflowComp, MeshComp,
+                            ThrustTorqueComp, kernels)
+from propnoise.errors import InputRangeError
+from _cases import AIRFOIL, X57, x57_problem
+
+STALLING = AnalyticAirfoil(cl_alpha=5.8, alpha0=np.deg2rad(-2.0), cd0=0.009, cd1=-0.002,
+                           cd2=0.05, re_ref=5e5, prandtl_glauert=False)
+
+
+def test_random_designs_converge_or_raise_the_documented_error():
+    """Seeded random geometries and operating points: finite outputs, zero residual, or error."""
+    rng = np.random.default_rng(20140401)
+    nr = 15
+    frac = (np.arange(nr) + 0.5) / nr
+    p = x57_problem(num_nodes=1, airfoil=STALLING)
+    converged = 0
+    errors = 0
+    for _ in range(150):
+        Rtip = rng.uniform(0.5, 1.2)
+        p["Rtip"] = Rtip
+        p["Rhub"] = Rtip * rng.uniform(0.1, 0.3)
+        p["chord"] = rng.uniform(0.02, 0.3, nr)
+        p["theta"] = (np.deg2rad(rng.uniform(20, 85)) + np.deg2rad(rng.uniform(-10, 60))
+                      * (-frac) + rng.normal(0.0, 0.05, nr))
+        v = rng.choice([0.0, rng.uniform(0.0, 150.0)])
+        p["v"] = v
+        # Keep the tip subsonic (the airfoil protocol rejects Mach >= 1 by design).
+        omega_max = min(450.0, np.sqrt((0.9 * X57["c0"]) ** 2 - v**2) / Rtip)
+        p["omega"] = rng.uniform(30.0, omega_max)
+        try:
+            p.run_model()
+        except BEMTConvergenceError as err:
+            errors += 1
+            assert "node" in str(err) and "station" in str(err)
+            continue
+        converged += 1
+        for name in ("phi", "alpha", "cl", "cd", "Np", "Tp", "thrust", "torque", "power"):
+            assert np.all(np.isfinite(p[name])), name
+        vals = {k: p[k] for k in ("radii", "chord", "theta")}
+        vals.update({k: p[k][:, None] for k in ("Rhub", "Rtip", "v", "omega", "rho", "mu",
+                                                "c0")})
+        R = kernels.bemt_residual(p["phi"], **vals, num_blades=3, airfoil=STALLING)
+        assert np.max(np.abs(R)) < 1e-9
+        if p["v"][0] > 0 and p["thrust"][0] > 0 and p["torque"][0] > 0:
+            T, V = p["thrust"][0], p["v"][0]
+            ideal = 2.0 / (1.0 + np.sqrt(1.0 + T / (0.5 * p["rho"][0] * V**2 * np.pi * Rtip**2)))
+            assert p["efficiency"][0] < ideal
+    assert converged + errors == 150
+    assert converged >= 140
+
+
+class _NanAboveRe:
+    """A broken airfoil: NaN coefficients above a Reynolds number (no bracket there)."""
+
+    def __init__(self, re_max):
+        self.re_max = re_max
+
+    def evaluate(self, alpha, Re, Mach):
+        c = AIRFOIL.evaluate(alpha, Re, Mach)
+        bad = np.real(Re) > self.re_max
+        return AirfoilCoefficients(*(np.where(bad, np.nan, getattr(c, f))
+                                     for f in ("cl", "cd", "dcl_dalpha", "dcd_dalpha",
+                                               "dcl_dRe", "dcd_dRe", "dcl_dMach",
+                                               "dcd_dMach")))
+
+
+def test_no_bracket_raises_analysis_error_naming_node_and_station():
+    p = x57_problem(num_nodes=2, airfoil=_NanAboveRe(re_max=1.2e6))
+    p["omega"] = [150.0, 236.0]
+    with pytest.raises(om.AnalysisError) as info:
+        p.run_model()
+    msg = str(info.value)
+    # Node 0 (150 rad/s) has Re below the limit everywhere; node 1's first bad station is the
+    # first whose Re = rho W0 c / mu exceeds it.
+    r = X57["Rhub"] + (X57["Rtip"] - X57["Rhub"]) * (np.arange(15) + 0.5) / 15
+    W0 = np.hypot(X57["v"], 236.0 * r)
+    first = int(np.argmax(X57["rho"] * W0 * X57["chord"] / X57["mu"] > 1.2e6))
+    assert f"node 1, station {first}" in msg
+    for name in ("radii=", "chord=", "theta=", "v=", "omega="):
+        assert name in msg
+
+
+@pytest.mark.parametrize("name,value,expect", [
+    ("chord", 0.0, "chord"),
+    ("chord", -0.1, "chord"),
+    ("theta", np.nan, "theta"),
+    ("v", -1.0, "'v'"),
+    ("v", np.inf, "'v'"),
+    ("omega", 0.0, "omega"),
+    ("omega", -10.0, "omega"),
+    ("rho", 0.0, "rho"),
+    ("mu", -1e-5, "mu"),
+    ("c0", np.nan, "c0"),
+])
+def test_bad_inputs_raise_analysis_error_naming_the_variable(name, value, expect):
+    p = x57_problem(with_mesh=False)
+    val = p[name].copy()
+    val.flat[-1] = value
+    p[name] = val
+    with pytest.raises(om.AnalysisError, match=expect):
+        p.run_model()
+
+
+def test_bad_radii_and_hub_tip():
+    p = x57_problem(with_mesh=False)
+    r = p["radii"].copy()
+    r[0, -1] = X57["Rtip"] + 0.01
+    p["radii"] = r
+    with pytest.raises(InputRangeError, match="radii"):
+        p.run_model()
+    r[0, -1] = X57["Rtip"] - 0.01
+    r[0, 0] = X57["Rhub"]
+    p["radii"] = r
+    with pytest.raises(InputRangeError, match="radii.*station 0"):
+        p.run_model()
+    p = x57_problem(with_mesh=False)
+    p["Rhub"] = 0.8
+    with pytest.raises(InputRangeError, match="Rhub.*Rtip"):
+        p.run_model()
+    # The mesh rejects the same, before the BEMT sees it.
+    p = x57_problem(with_mesh=True)
+    p["Rhub"] = 0.75
+    with pytest.raises(om.AnalysisError, match="Rhub.*Rtip"):
+        p.run_model()
+    p["Rhub"] = -0.1
+    with pytest.raises(om.AnalysisError, match="Rhub"):
+        p.run_model()
+
+
+def _setup(comp):
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("c", comp)
+    p.setup()
+    return p
+
+
+@pytest.mark.parametrize("kwargs,expect", [
+    (dict(num_blades=0), "num_blades"),
+    (dict(num_radial=0), "num_radial"),
+    (dict(num_nodes=0), "num_nodes"),
+    (dict(airfoil=None), "airfoil"),
+    (dict(airfoil="mh117"), "airfoil"),
+])
+def test_bad_group_options_raise_value_error(kwargs, expect):
+    opts = dict(num_nodes=1, num_radial=5, num_blades=3, airfoil=AIRFOIL)
+    opts.update(kwargs)
+    with pytest.raises(ValueError, match=expect):
+        _setup(BEMTGroup(**opts))
+
+
+def test_bad_solver_and_integration_options_raise_value_error():
+    with pytest.raises(ValueError, match="integration"):
+        _setup(ThrustTorqueComp(integration="simpson"))
+    with pytest.raises(ValueError, match="integration"):
+        BEMTGroup(airfoil=AIRFOIL, integration="simpson")
+    with pytest.raises(ValueError, match="num_bracket_points"):
+        _setup(InflowComp(airfoil=AIRFOIL, num_bracket_points=1))
+    with pytest.raises(ValueError, match="xtol"):
+        _setup(InflowComp(airfoil=AIRFOIL, xtol=0.0))
+    with pytest.raises(ValueError, match="num_radial"):
+        _setup(MeshComp(num_radial=0))
+
+
+def test_kernel_solver_matches_scipy_brentq_per_station():
+    """The vectorized bracket + Chandrupatla solve equals a per-station brentq loop."""
+    from scipy.optimize import brentq
+
+    rng = np.random.default_rng(5)
+    m = 25
+    vals = dict(radii=rng.uniform(0.2, 0.7, m), chord=rng.uniform(0.05, 0.2, m),
+                theta=rng.uniform(0.2, 1.2, m), Rhub=np.full(m, 0.15), Rtip=np.full(m, 0.75),
+                v=rng.uniform(0.0, 100.0, m), omega=rng.uniform(100.0, 300.0, m),
+                rho=np.full(m, 1.2), mu=np.full(m, 1.8e-5), c0=np.full(m, 340.0))
+    per_node = ("Rhub", "Rtip", "v", "omega", "rho", "mu", "c0")
+    # Treat each station as its own node so per-node inputs may differ.
+    args = {k: (vals[k][:, None] if k not in per_node else vals[k]) for k in vals}
+    phi = kernels.solve_inflow(**args, num_blades=3, airfoil=AIRFOIL)[:, 0]
+    for i in range(m):
+        station = {k: vals[k][i] for k in vals}
+
+        def f(x):
+            return float(kernels.bemt_residual(x, **station, num_blades=3, airfoil=AIRFOIL))
+
+        # The first sign change scanning up from phi = 1e-6 (a fine grid, then brentq).
+        grid = np.linspace(1e-6, np.pi / 2, 2000)
+        fx = kernels.bemt_residual(grid, **station, num_blades=3, airfoil=AIRFOIL)
+        j = int(np.argmax(fx[:-1] * fx[1:] <= 0))
+        ref = brentq(f, grid[j], grid[j + 1], xtol=1e-14, rtol=1e-15)
+        assert phi[i] == pytest.approx(ref, abs=1e-11)
+
+
+def test_chandrupatla_on_closed_form_roots():
+    f = lambda x: np.cos(x) - x  # noqa: E731
+    xa, xb = np.array([0.0, -1.0]), np.array([1.0, 2.0])
+    x, ok = kernels.chandrupatla(f, xa, xb, f(xa), f(xb), xtol=1e-14)
+    assert ok.all()
+    np.testing.assert_allclose(x, 0.7390851332151607, atol=1e-13)  # the Dottie number
+    g = lambda x: x**3 - 2.0  # noqa: E731
+    xa, xb = np.array([0.0, 1.0, -5.0]), np.array([2.0, 1.5, 5.0])
+    x, ok = kernels.chandrupatla(g, xa, xb, g(xa), g(xb), xtol=1e-14)
+    assert ok.all()
+    np.testing.assert_allclose(x, 2.0 ** (1.0 / 3.0), atol=1e-13)
