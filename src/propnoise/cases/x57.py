@@ -61,12 +61,8 @@ def atmosphere_at_altitude(altitude=ALTITUDE_M):
     """ISA density, speed of sound and viscosity at ``altitude`` (floats)."""
     from propnoise.atmosphere import isa_troposphere
 
-    out = isa_troposphere(np.atleast_1d(float(altitude)))
-    if isinstance(out, dict):
-        rho, c0, mu = out["rho"], out["c0"], out["mu"]
-    else:
-        rho, c0, mu = out[0], out[1], out[2]
-    return float(np.ravel(rho)[0]), float(np.ravel(c0)[0]), float(np.ravel(mu)[0])
+    state = isa_troposphere(np.atleast_1d(float(altitude)))
+    return float(state.rho[0]), float(state.c0[0]), float(state.mu[0])
 
 
 def actuator_disk_efficiency(thrust, v, rho, diameter):
@@ -98,6 +94,21 @@ def omega_upper_bound(diameter_max, c0=None):
         c0 = atmosphere_at_altitude()[1]
     w_tip = np.sqrt((TIP_MACH_HARD_LIMIT * c0) ** 2 - FLIGHT_SPEED_M_S**2)
     return float(w_tip / (0.5 * diameter_max))
+
+
+class HistoryRecorder(om.SqliteRecorder):
+    """``SqliteRecorder`` that does not fsync after every iteration.
+
+    SQLite's default ``synchronous=FULL`` waits for the disk on each recorded iteration (about
+    20 ms here, a third of a sweep's time). The history is a convenience copy; the durable record
+    of a sweep is ``results.json``, written atomically after every point, so the history file is
+    opened with ``synchronous=OFF`` (a power cut can lose its tail, nothing else).
+    """
+
+    def _initialize_database(self, comm):
+        super()._initialize_database(comm)
+        if self.connection is not None:
+            self.connection.execute("PRAGMA synchronous=OFF")
 
 
 def _make_driver(optimizer, maxiter, tol):
@@ -206,12 +217,11 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
     model.add_constraint("thrust", equals=THRUST_N, ref=THRUST_N, units="N")
     if delta_oaspl_db is not None:
         model.add_constraint("oaspl", equals=float(oaspl_ref_db) + float(delta_oaspl_db),
-                             ref0=float(oaspl_ref_db), ref=float(oaspl_ref_db) + 1.0,
-                             units="dB")
+                             ref0=float(oaspl_ref_db), ref=float(oaspl_ref_db) + 1.0)
 
     prob.driver = driver
     if recorder_path is not None:
-        rec = om.SqliteRecorder(str(recorder_path), record_viewer_data=False)
+        rec = HistoryRecorder(str(recorder_path), record_viewer_data=False)
         driver.add_recorder(rec)
         driver.recording_options["includes"] = ["*"]
         driver.recording_options["record_desvars"] = True
