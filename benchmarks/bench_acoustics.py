@@ -1,0 +1,125 @@
+"""Benchmark of the compact F1A group: time and memory of run_model + compute_totals(oaspl).
+
+Run:  python benchmarks/bench_acoustics.py [--quick]
+
+Reports, for the X-57-like case (3 blades x 15 elements, 1 observer, 64 times) and a sweep of
+1-64 observers x 32-1024 observer times:
+- wall time of one run_model and of one compute_totals of ``oaspl`` with respect to chord, Np,
+  Tp, radii, omega and v (best of several repeats),
+- that time per source point (observers x times x blades x elements), which stays flat if the
+  cost is linear,
+- the number of stored partial-derivative entries of the F1A components and the peak memory
+  (tracemalloc) of one run + totals, per source point: flat means memory linear in the
+  problem, i.e. sparse Jacobians only (a dense Jacobian would grow with its square).
+"""
+
+import argparse
+import time
+import tracemalloc
+
+import numpy as np
+import openmdao.api as om
+
+from propnoise.acoustics import F1AGroup
+
+WRT = ["chord", "Np", "Tp", "radii", "omega", "v"]
+
+
+def make_problem(num_observers, num_times, num_blades=3, num_radial=15):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem(
+        "f1a", F1AGroup(num_radial=num_radial, num_blades=num_blades,
+                        num_observers=num_observers, num_times=num_times,
+                        area_coefficient=0.08), promotes=["*"])
+    prob.model.add_design_var("chord")
+    for name in WRT:
+        if name != "chord":
+            prob.model.add_design_var(name)
+    prob.model.add_objective("oaspl", index=0)
+    prob.setup(mode="rev")
+    # X-57 cruise-like rotor (paper Table 1): R = 0.75 m, hub 0.15 m, 236 rad/s, 77.2 m/s
+    edges = np.linspace(0.15, 0.75, num_radial + 1)
+    prob.set_val("radii", 0.5 * (edges[1:] + edges[:-1])[None, :])
+    prob.set_val("dradii", np.diff(edges)[None, :])
+    prob.set_val("chord", 0.1)
+    prob.set_val("Np", np.linspace(50.0, 400.0, num_radial)[None, :])
+    prob.set_val("Tp", np.linspace(20.0, 90.0, num_radial)[None, :])
+    prob.set_val("omega", 236.0)
+    prob.set_val("v", 77.2)
+    prob.set_val("c0", 340.3)
+    prob.set_val("rho", 1.224)
+    angle = np.linspace(0.0, np.pi, num_observers, endpoint=False)
+    obs = np.stack([10.0 * np.cos(angle), 10.0 * np.sin(angle), np.zeros_like(angle)], axis=1)
+    prob.set_val("observer_position", obs[None] + np.array([0.0, 0.0, 0.5]))
+    return prob
+
+
+def stored_partials(prob, harmonics=False):
+    """Number of stored partial entries (sparse rows/cols) of the F1A components, or of the
+    harmonic-metrics component (whose DFT blocks are dense num_harmonics x num_times per
+    observer by nature)."""
+    count = 0
+    for comp in prob.model.system_iter(recurse=True, typ=om.ExplicitComponent):
+        if (comp.name == "harmonics") != harmonics:
+            continue
+        for meta in comp._subjacs_info.values():
+            rows = meta.get("rows")
+            if rows is not None:
+                count += len(rows)
+            elif meta.get("val") is not None:
+                count += np.size(meta["val"])
+    return count
+
+
+def time_case(num_observers, num_times, repeats):
+    prob = make_problem(num_observers, num_times)
+    prob.run_model()
+    prob.compute_totals(of=["oaspl"], wrt=WRT)
+    t_run, t_tot = [], []
+    for k in range(repeats):
+        prob.set_val("omega", 236.0 + 1e-3 * k)
+        t0 = time.perf_counter()
+        prob.run_model()
+        t1 = time.perf_counter()
+        prob.compute_totals(of=["oaspl"], wrt=WRT)
+        t2 = time.perf_counter()
+        t_run.append(t1 - t0)
+        t_tot.append(t2 - t1)
+    nnz = stored_partials(prob)
+    nnz_h = stored_partials(prob, harmonics=True)
+    tracemalloc.start()
+    prob.set_val("omega", 236.5)
+    prob.run_model()
+    prob.compute_totals(of=["oaspl"], wrt=WRT)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return min(t_run), min(t_tot), min(np.add(t_run, t_tot)), nnz, nnz_h, peak
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sweep")
+    args = parser.parse_args()
+
+    run, tot, both, nnz, nnz_h, peak = time_case(1, 64, repeats=200)
+    print("X-57 case (3 blades x 15 elements, 1 observer, 64 times), best of 200:")
+    print(f"  run_model {run * 1e3:.2f} ms + compute_totals {tot * 1e3:.2f} ms "
+          f"= {both * 1e3:.2f} ms; {nnz} stored F1A partials (+{nnz_h} harmonics); "
+          f"peak {peak / 2**20:.1f} MiB")
+
+    observers = (1, 4, 16) if args.quick else (1, 4, 16, 64)
+    times = (32, 128, 512) if args.quick else (32, 128, 512, 1024)
+    print("\nobs  times  sources    run+totals [ms]  per source [ns]  F1A partials/source  "
+          "harmonics partials/source  peak MiB  peak B/source")
+    for no in observers:
+        for nt in times:
+            n_src = no * nt * 3 * 15
+            repeats = max(2, min(50, int(2e6 / n_src)))
+            _, _, both, nnz, nnz_h, peak = time_case(no, nt, repeats)
+            print(f"{no:3d}  {nt:5d}  {n_src:8d}  {both * 1e3:14.2f}  {both / n_src * 1e9:15.1f}"
+                  f"  {nnz / n_src:19.2f}  {nnz_h / n_src:25.2f}  {peak / 2**20:8.1f}"
+                  f"  {peak / n_src:13.0f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
