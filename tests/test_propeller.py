@@ -61,3 +61,64 @@ def test_options_are_checked():
     prob.model.add_subsystem("p", PropellerNoiseGroup(airfoil=None))
     with pytest.raises(ValueError, match="airfoil"):
         prob.setup()
+
+
+# ----------------------------------------------------------------------------------------
+# The whole coupled model
+# ----------------------------------------------------------------------------------------
+
+def _fast_airfoil():
+    # Closed-form polar near a thin cambered section; fast and complex-step safe.
+    return AnalyticAirfoil(cl_alpha=5.9, alpha0=-0.04, cd0=0.008, cd2=0.006, re_ref=5e5,
+                           re_exponent=0.2, prandtl_glauert=True)
+
+
+def _x57_group_problem(num_nodes=1, num_times=32, omega=(236.0,), diameter=(1.5,)):
+    from propnoise.propeller import PropellerNoiseGroup
+
+    nr = 15
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem(
+        "prop", PropellerNoiseGroup(num_nodes=num_nodes, num_radial=nr, airfoil=_fast_airfoil(),
+                                    area_coefficient=0.07, num_times=num_times),
+        promotes=["*"])
+    prob.setup(mode="rev")
+    prob.set_val("altitude", np.full(num_nodes, 10.0), units="m")
+    prob.set_val("v", np.full(num_nodes, 77.2), units="m/s")
+    prob.set_val("omega", np.asarray(omega, dtype=float), units="rad/s")
+    prob.set_val("diameter", np.asarray(diameter, dtype=float), units="m")
+    prob.set_val("hub_diameter", np.full(num_nodes, 0.3), units="m")
+    chord = 0.06 + 0.04 * np.sin(np.linspace(0.3, 2.8, nr))  # a non-uniform blade
+    prob.set_val("chord", np.tile(chord, (num_nodes, 1)), units="m")
+    prob.set_val("theta", np.tile(np.linspace(65.0, 25.0, nr), (num_nodes, 1)), units="deg")
+    obs = np.zeros((num_nodes, 1, 3))
+    obs[:, 0, 2] = -10.0
+    prob.set_val("observer_position", obs, units="m")
+    prob.run_model()
+    return prob
+
+
+def test_coupled_totals_match_finite_differences():
+    from openmdao.utils.assert_utils import assert_check_totals
+
+    prob = _x57_group_problem()
+    data = prob.check_totals(of=["efficiency", "thrust", "oaspl"],
+                             wrt=["chord", "theta", "diameter", "omega"],
+                             method="fd", form="central", step=1e-6, step_calc="rel_avg",
+                             out_stream=None)
+    assert_check_totals(data, atol=1e-6, rtol=1e-6)
+
+
+def test_coupled_model_matches_actuator_disk_bound_and_vectorizes():
+    """Efficiency under the momentum-theory limit; num_nodes=2 equals two single runs."""
+    from propnoise.cases.x57 import actuator_disk_efficiency
+
+    pair = _x57_group_problem(num_nodes=2, omega=(236.0, 200.0), diameter=(1.5, 1.8))
+    for k, (omega, diameter) in enumerate([(236.0, 1.5), (200.0, 1.8)]):
+        single = _x57_group_problem(omega=(omega,), diameter=(diameter,))
+        for name in ("thrust", "power", "efficiency", "oaspl", "tip_mach", "Np", "Tp"):
+            assert_near_equal(pair.get_val(name)[k], single.get_val(name)[0], 1e-10)
+        eta = float(single.get_val("efficiency")[0])
+        thrust = float(single.get_val("thrust")[0])
+        rho = float(single.get_val("rho")[0])
+        assert 0.0 < eta < actuator_disk_efficiency(thrust, 77.2, rho, diameter)

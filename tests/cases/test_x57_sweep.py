@@ -1,0 +1,122 @@
+"""Short X-57 sweeps on the real coupled model (with a fast closed-form airfoil).
+
+They check what a user relies on: the reported optimum satisfies its constraints, the
+results file is complete and valid JSON after every point, a resumed sweep continues after the
+last finished point, and a failing optimization is recorded without stopping the sweep.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from propnoise.airfoils import AnalyticAirfoil
+from propnoise.cases import sweep, x57
+
+POINT_KEYS = {"delta_target_db", "delta_oaspl_db", "oaspl_db", "efficiency", "thrust_n",
+              "power_w", "omega_rad_s", "diameter_m", "radii_m", "chord_m", "theta_rad",
+              "np_n_per_m", "tp_n_per_m", "success", "iterations", "wall_s"}
+FAST = {"airfoil": AnalyticAirfoil(cl_alpha=5.9, alpha0=-0.04, cd0=0.008, cd2=0.006),
+        "area_coefficient": 0.07, "num_times": 32}
+
+
+def _rho():
+    return x57.atmosphere_at_altitude()[0]
+
+
+def _check_point(p, oaspl_ref, nr=15):
+    assert POINT_KEYS <= set(p)
+    assert p["success"], p["message"]
+    assert p["thrust_n"] == pytest.approx(700.0, abs=sweep.THRUST_TOL_N)
+    assert p["delta_oaspl_db"] == pytest.approx(p["delta_target_db"], abs=sweep.DELTA_TOL_DB)
+    assert p["oaspl_db"] - oaspl_ref == pytest.approx(p["delta_oaspl_db"], abs=1e-9)
+    # efficiency = T v / P, and no better than an ideal actuator disk of the same diameter
+    assert p["efficiency"] == pytest.approx(p["thrust_n"] * x57.FLIGHT_SPEED_M_S / p["power_w"],
+                                            rel=1e-9)
+    assert p["efficiency"] < x57.actuator_disk_efficiency(700.0, x57.FLIGHT_SPEED_M_S, _rho(),
+                                                          p["diameter_m"])
+    for key in ("radii_m", "chord_m", "theta_rad", "np_n_per_m", "tp_n_per_m"):
+        assert len(p[key]) == nr
+    assert all(0.01 - 1e-9 <= c <= 0.5 + 1e-9 for c in p["chord_m"])
+    assert all(np.deg2rad(20) - 1e-9 <= t <= np.deg2rad(90) + 1e-9 for t in p["theta_rad"])
+    # the blade loads integrate to the reported thrust (3 blades, rectangle rule on the mesh)
+    dr = (p["diameter_m"] / 2 - x57.HUB_DIAMETER_M / 2) / nr
+    assert 3 * np.sum(p["np_n_per_m"]) * dr == pytest.approx(p["thrust_n"], rel=1e-3)
+
+
+def test_case1_short_sweep_and_resume(tmp_path):
+    out = tmp_path / "case1"
+    lines = []
+
+    class Stream:
+        def write(self, text):
+            lines.append(text)
+
+        def flush(self):
+            pass
+
+    data = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, stream=Stream(),
+                           **FAST)
+    on_disk = json.loads((out / "results.json").read_text())
+    assert on_disk == json.loads(json.dumps(data))
+    assert set(on_disk) == {"case", "oaspl_ref_db", "points"} and on_disk["case"] == 1
+    assert [p["delta_target_db"] for p in on_disk["points"]] == pytest.approx([0, -0.1, -0.2])
+    ref = on_disk["oaspl_ref_db"]
+    assert ref == on_disk["points"][0]["oaspl_db"]
+    for p in on_disk["points"]:
+        _check_point(p, ref)
+        assert p["diameter_m"] == pytest.approx(1.5) and p["omega_rad_s"] == pytest.approx(236.0)
+    effs = [p["efficiency"] for p in on_disk["points"]]
+    assert effs[0] > effs[1] > effs[2]  # quieter costs efficiency
+    for k in range(3):
+        assert (out / f"point_{k:02d}.sqlite").stat().st_size > 0
+    text = "".join(lines)
+    assert text.count("point ") == 3 and "3/3" in text and "[" in text
+
+    # simulate a sweep killed during its third point, then resume
+    on_disk["points"] = on_disk["points"][:2]
+    (out / "results.json").write_text(json.dumps(on_disk))
+    resumed = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, resume=True,
+                              stream=False, **FAST)
+    assert resumed["points"][:2] == on_disk["points"]  # untouched, not recomputed
+    assert len(resumed["points"]) == 3
+    _check_point(resumed["points"][2], ref)
+
+
+def test_case2_short_sweep_sits_on_the_diameter_bound(tmp_path):
+    data = sweep.run_sweep(2, points=2, final_delta=-1.0, output_dir=tmp_path, stream=False,
+                           **FAST)
+    first, second = data["points"]
+    for p in data["points"]:
+        _check_point(p, data["oaspl_ref_db"])
+        assert p["diameter_m"] == pytest.approx(x57.DIAMETER_MAX_M, abs=1e-6)
+        mach = np.hypot(x57.FLIGHT_SPEED_M_S, p["omega_rad_s"] * p["diameter_m"] / 2) / 340.2556
+        assert mach <= x57.TIP_MACH_MAX + 1e-6
+    assert second["omega_rad_s"] < first["omega_rad_s"]  # quieter by turning slower
+    assert second["efficiency"] < first["efficiency"]
+
+
+def test_failed_points_are_recorded_and_the_sweep_goes_on(tmp_path):
+    data = sweep.run_sweep(1, points=3, final_delta=-0.5, output_dir=tmp_path, stream=False,
+                           maxiter=2, **FAST)
+    assert len(data["points"]) == 3
+    on_disk = json.loads((tmp_path / "results.json").read_text())
+    for p in on_disk["points"]:
+        assert POINT_KEYS <= set(p)
+        assert p["success"] is False
+        assert "Iteration limit" in p["message"]
+        assert p["iterations"] == 2
+
+
+def test_pyoptsparse_driver_where_installed():
+    pyoptsparse = pytest.importorskip("pyoptsparse")
+    for name in ("SNOPT", "IPOPT"):
+        try:
+            pyoptsparse.OPT(name)
+        except Exception:
+            continue
+        prob = x57.make_problem(case=1, optimizer=name, maxiter=200, **FAST)
+        prob.run_driver()
+        assert prob.get_val("thrust", units="N")[0] == pytest.approx(700.0, abs=0.5)
+        return
+    pytest.skip("pyoptsparse has neither SNOPT nor IPOPT")
