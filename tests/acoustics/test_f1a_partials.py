@@ -113,3 +113,15 @@ def test_source_components_standalone(comp_cls):
     prob.run_model()
     assert_check_partials(prob.check_partials(method="cs", out_stream=None),
                           atol=1e-9, rtol=1e-8)
+
+
+def test_harmonic_metrics_wired_with_consistent_totals():
+    """spl_harmonics and oaspl_a (HarmonicsComp) are fed by the group's p and omega."""
+    prob = _group_problem("with_hub", seed=3)
+    # A-weighting attenuates these tones (blade-passing frequency ~100 Hz, dominant harmonics
+    # well below 1 kHz), and no single harmonic exceeds the overall level.
+    assert np.all(prob.get_val("oaspl_a") < prob.get_val("oaspl"))
+    assert np.all(prob.get_val("spl_harmonics").max(axis=-1) <= prob.get_val("oaspl") + 1e-9)
+    data = prob.check_totals(of=["oaspl_a", "spl_harmonics"], wrt=["omega", "Np", "chord"],
+                             method="cs", out_stream=None)
+    assert_check_totals(data, atol=1e-7, rtol=1e-6)

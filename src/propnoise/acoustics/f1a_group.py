@@ -63,25 +63,29 @@ class F1AGroup(om.Group):
                            LiftingLineComp(area_coefficient=o["area_coefficient"], **src),
                            promotes_inputs=["radii", "dradii", "chord", "omega", "v", "c0",
                                             "observer_position"],
-                           promotes_outputs=["t", "section_area", "emission_time"])
+                           promotes_outputs=["t"])
         self.add_subsystem("blade_loads",
                            BladeLoadsComp(num_nodes=o["num_nodes"], num_radial=o["num_radial"]),
-                           promotes_inputs=["Np", "Tp", "dradii"],
-                           promotes_outputs=["force_axial", "force_tangential"])
+                           promotes_inputs=["Np", "Tp", "dradii"])
         self.add_subsystem("monopole", F1AMonopoleComp(**src),
-                           promotes_inputs=["emission_time", "t", "radii", "dradii",
-                                            "section_area", "omega", "v", "c0", "rho",
+                           promotes_inputs=["t", "radii", "dradii", "omega", "v", "c0", "rho",
                                             "observer_position"],
                            promotes_outputs=["p_thickness"])
         self.add_subsystem("dipole", F1ADipoleComp(**src),
-                           promotes_inputs=["emission_time", "t", "radii", "force_axial",
-                                            "force_tangential", "omega", "v", "c0",
+                           promotes_inputs=["t", "radii", "omega", "v", "c0",
                                             "observer_position"],
                            promotes_outputs=["p_loading"])
         self.add_subsystem("pressure", AcousticPressureComp(**rec),
                            promotes_inputs=["p_thickness", "p_loading"], promotes_outputs=["p"])
         self.add_subsystem("oaspl", OASPLComp(**rec), promotes_inputs=["p"],
                            promotes_outputs=["oaspl"])
+        # Internal quantities stay unpromoted so an enclosing promotes=["*"] sees only the
+        # public interface.
+        self.connect("lifting_line.emission_time", ["monopole.emission_time",
+                                                    "dipole.emission_time"])
+        self.connect("lifting_line.section_area", "monopole.section_area")
+        self.connect("blade_loads.force_axial", "dipole.force_axial")
+        self.connect("blade_loads.force_tangential", "dipole.force_tangential")
         self.add_subsystem("harmonics",
                            HarmonicsComp(num_blades=o["num_blades"],
                                          num_harmonics=o["num_harmonics"], **rec),
