@@ -73,6 +73,14 @@ def test_case1_short_sweep_and_resume(tmp_path):
     text = "".join(lines)
     assert text.count("point ") == 3 and "3/3" in text and "[" in text
 
+    from propnoise.cases import plotting
+
+    files = plotting.plot_sweep(data, out / "figs", compare=[out])
+    assert sorted(f.name for f in files) == sorted(
+        f"x57_case1_{n}.png" for n in ("chord", "twist", "loads", "efficiency", "fronts"))
+    for f in files:
+        assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
     # simulate a sweep killed during its third point, then resume
     on_disk["points"] = on_disk["points"][:2]
     (out / "results.json").write_text(json.dumps(on_disk))

@@ -85,13 +85,25 @@ def _front(data):
     return ok, bad
 
 
-def plot_efficiency_front(fronts, path):
-    """Efficiency versus achieved ΔOASPL; ``fronts`` is a list of (label, results dict)."""
+def plot_efficiency_front(fronts, path, show_limit=True):
+    """Efficiency versus achieved ΔOASPL; ``fronts`` is a list of (label, results dict).
+
+    With ``show_limit`` the ideal actuator-disk efficiency at each front's diameter is drawn
+    as a dashed line (no propeller of that size can be above it).
+    """
+    from propnoise.cases import x57
+
     fig, (ax,) = _figure()
     for label, data in fronts:
         ok, bad = _front(data)
         line = ax.plot([p["delta_oaspl_db"] for p in ok], [100 * p["efficiency"] for p in ok],
                        "o-", label=label)
+        d = _front_diameter(data)
+        if show_limit and d:
+            rho = x57.atmosphere_at_altitude()[0]
+            eta = x57.actuator_disk_efficiency(x57.THRUST_N, x57.FLIGHT_SPEED_M_S, rho, d)
+            ax.axhline(100 * eta, ls="--", lw=1, color=line[0].get_color(),
+                       label=f"actuator-disk limit, D = {d:.2f} m: {100 * eta:.1f}%")
         if bad:
             ax.plot([p["delta_oaspl_db"] for p in bad], [100 * p["efficiency"] for p in bad],
                     "x", color=line[0].get_color(), label=f"{label}: not converged")
@@ -122,11 +134,14 @@ def plot_omega(data, path):
     return path
 
 
-def _front_label(data):
+def _front_diameter(data):
     ds = [p["diameter_m"] for p in data["points"] if p.get("diameter_m") is not None]
-    if data["case"] == 2 and ds:
-        return f"case 2, D = {max(ds):.2f} m"
-    return _case_title(data)
+    return max(ds) if ds else None
+
+
+def _front_label(data):
+    d = _front_diameter(data)
+    return f"case {data['case']}, D = {d:.2f} m" if d else _case_title(data)
 
 
 def plot_sweep(data, output_dir, compare=()):
