@@ -7,7 +7,7 @@ from propnoise.errors import check_bound
 
 from ._layout import (DEFAULTS, SourceLayout, check_sizes, declare_source_options,
                       default_observer)
-from .f1a_kernels import _broadcast_source, chain_to_inputs, local_vector
+from .f1a_kernels import broadcast_source, chain_to_inputs, local_vector
 
 
 class F1ASourceSumComp(om.ExplicitComponent):
@@ -62,7 +62,7 @@ class F1ASourceSumComp(om.ExplicitComponent):
 
     def _compute_geometry(self, inputs):
         o = self.options
-        T, R, W, V, C, X, phase = _broadcast_source(
+        T, R, W, V, C, X, phase = broadcast_source(
             inputs["t"], inputs["radii"], inputs["omega"], inputs["v"], inputs["c0"],
             inputs["observer_position"], o["num_blades"])
         tau = inputs["emission_time"]

@@ -60,7 +60,7 @@ def blade_phases(num_blades):
     return 2.0 * np.pi * np.arange(num_blades) / num_blades
 
 
-def _broadcast_source(t, radii, omega, v, c0, observer_position, num_blades):
+def broadcast_source(t, radii, omega, v, c0, observer_position, num_blades):
     """Reshape inputs to broadcast over (nn, no, nt, B, nr)."""
     t = np.asarray(t)
     R = np.asarray(radii)[:, None, None, None, :]
@@ -129,7 +129,7 @@ def solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
     -------
     tau : array (num_nodes, num_observers, num_times, num_blades, num_radial) [s]
     """
-    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
                                                 num_blades)
     shape = np.broadcast_shapes(T.shape, R.shape, phase.shape)
 
@@ -185,7 +185,7 @@ def emission_time_partials(tau, t, radii, omega, v, c0, observer_position, num_b
     -------
     dict of arrays shaped like ``tau``: 'radii', 'omega', 'v', 'c0', 'x0', 'y0', 'z0'.
     """
-    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
                                                 num_blades)
     wx, wr, wp, cp, sp = local_vector(tau, T, R, W, V, X, phase, observer_motion)
     dist = np.sqrt(wx**2 + wr**2 + wp**2)
@@ -225,8 +225,8 @@ def monopole_kernel(wx, wr, wp, R, W, V, C, partials=False):
     ``p_T = rho0 Lambda dl C_1A / (4 pi)``. Inputs are the local source-to-observer vector
     [m], element radius [m], rotation rate [rad/s], flight speed [m/s], speed of sound [m/s].
 
-    Returns ``C_1A`` [1/m**3 ... per unit area-length: Pa / (kg/m**3 m**3) * 4 pi] and, with
-    ``partials``, the tuple of its derivatives with respect to (wx, wr, wp, R, W, V, C).
+    Returns ``C_1A`` [1/(m s**2)] and, with ``partials``, the tuple of its derivatives with
+    respect to (wx, wr, wp, R, W, V, C).
     """
     d2 = wx * wx + wr * wr + wp * wp
     r = np.sqrt(d2)
@@ -460,7 +460,7 @@ def f1a_pressure(t, radii, dradii, section_area, Np, Tp, omega, v, c0, rho, obse
     check_subsonic(radii, omega, v, c0, where="f1a_pressure")
     tau = solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
                                observer_motion)
-    T, R, W, V, C, X, phase = _broadcast_source(t, radii, omega, v, c0, observer_position,
+    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
                                                 num_blades)
     wx, wr, wp, _, _ = local_vector(tau, T, R, W, V, X, phase, observer_motion)
     kt = (np.asarray(rho)[:, None] * np.asarray(section_area) * np.asarray(dradii)
