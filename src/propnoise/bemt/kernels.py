@@ -266,11 +266,26 @@ def blade_loads(phi, radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, 
 # ---------------------------------------------------------------------------------------------
 # Input checks
 # ---------------------------------------------------------------------------------------------
+def _inputs_ok(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0):
+    """Cheap all-good test (a few reductions); the detailed checks run only when it fails."""
+    radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0 = (
+        np.real(x) for x in (radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0))
+    if not np.isfinite(np.concatenate([radii.ravel(), chord.ravel(), theta.ravel(), Rhub, Rtip,
+                                       v, omega, rho, mu, c0])).all():
+        return False
+    per_node_min = np.minimum(np.minimum(np.minimum(Rhub, omega), np.minimum(rho, mu)),
+                              np.minimum(c0, Rtip - Rhub))
+    return bool(per_node_min.min() > 0.0 and v.min() >= 0.0 and chord.min() > 0.0
+                and (radii - Rhub[:, None]).min() > 0.0 and (Rtip[:, None] - radii).min() > 0.0)
+
+
 def check_station_inputs(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, where=""):
     """Reject non-finite or out-of-range BEMT inputs with :class:`InputRangeError`.
 
     Shapes: per-station arrays ``(num_nodes, num_radial)``; per-node arrays ``(num_nodes,)``.
     """
+    if _inputs_ok(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0):
+        return
     check_finite("theta", theta, where)
     check_bound("chord", chord, lower=0.0, units="m", where=where)
     check_bound("Rhub", Rhub, lower=0.0, units="m", where=where)
@@ -366,55 +381,54 @@ def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
     a, b = np.array(xa, dtype=float), np.array(xb, dtype=float)
     fa_, fb_ = np.array(fa, dtype=float), np.array(fb, dtype=float)
     c, fc = a.copy(), fa_.copy()
-    x = np.where(np.abs(fa_) < np.abs(fb_), a, b)
-    done = (fa_ == 0.0) | (fb_ == 0.0)
-    x = np.where(fa_ == 0.0, a, np.where(fb_ == 0.0, b, x))
-    # First step: false position (cheap and usually much better than bisection).
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x = np.where(np.abs(fa_) < np.abs(fb_), a, b)
+        done = (fa_ == 0.0) | (fb_ == 0.0)
+        x = np.where(fa_ == 0.0, a, np.where(fb_ == 0.0, b, x))
+        # First step: false position (cheap and usually much better than bisection).
         t = np.clip(fa_ / (fa_ - fb_), 0.1, 0.9)
-    t = np.where(np.isfinite(t), t, 0.5)
-    for _ in range(maxiter):
-        if done.all():
-            break
-        xt = a + t * (b - a)
-        xt = np.where(done, x, xt)
-        ft = f(xt)
-        same = np.sign(ft) == np.sign(fa_)
-        c_new = np.where(same, a, b)
-        fc_new = np.where(same, fa_, fb_)
-        b_new = np.where(same, b, a)
-        fb_new = np.where(same, fb_, fa_)
-        a_new, fa_new = xt, ft
-        use_a = np.abs(fa_new) < np.abs(fb_new)
-        xm = np.where(use_a, a_new, b_new)
-        fm = np.where(use_a, fa_new, fb_new)
-        tol = 4.0 * eps * np.abs(xm) + xtol
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tl = tol / np.abs(b_new - c_new)
-            xi = (a_new - b_new) / (c_new - b_new)
-            ph = (fa_new - fb_new) / (fc_new - fb_new)
+        t = np.where(np.isfinite(t), t, 0.5)
+        for _ in range(maxiter):
+            any_done = done.any()
+            if any_done and done.all():
+                break
+            xt = a + t * (b - a)
+            if any_done:
+                xt = np.where(done, x, xt)
+            ft = f(xt)
+            same = np.sign(ft) == np.sign(fa_)
+            c_new = np.where(same, a, b)
+            fc_new = np.where(same, fa_, fb_)
+            b_new = np.where(same, b, a)
+            fb_new = np.where(same, fb_, fa_)
+            use_a = np.abs(ft) < np.abs(fb_new)
+            xm = np.where(use_a, xt, b_new)
+            fm = np.where(use_a, ft, fb_new)
+            tl = (4.0 * eps * np.abs(xm) + xtol) / np.abs(b_new - c_new)
+            xi = (xt - b_new) / (c_new - b_new)
+            ph = (ft - fb_new) / (fc_new - fb_new)
             iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
-            tn = (fa_new / (fb_new - fa_new) * fc_new / (fb_new - fc_new)
-                  + (c_new - a_new) / (b_new - a_new) * fa_new / (fc_new - fa_new)
+            tn = (ft / (fb_new - ft) * fc_new / (fb_new - fc_new)
+                  + (c_new - xt) / (b_new - xt) * ft / (fc_new - ft)
                   * fb_new / (fc_new - fb_new))
-        tn = np.where(iqi & np.isfinite(tn), tn, 0.5)
-        tn = np.minimum(np.maximum(tn, tl), 1.0 - tl)
-        keep = ~done
-        a = np.where(keep, a_new, a)
-        b = np.where(keep, b_new, b)
-        c = np.where(keep, c_new, c)
-        fa_ = np.where(keep, fa_new, fa_)
-        fb_ = np.where(keep, fb_new, fb_)
-        fc = np.where(keep, fc_new, fc)
-        x = np.where(keep, xm, x)
-        t = tn
-        # Besides Chandrupatla's bracket test, stop when the newest two iterates are close and
-        # their secant slope puts the best point within xtol of the root (|f| / |f'| < xtol):
-        # this saves the iterations that only shrink the far side of the bracket.
-        with np.errstate(divide="ignore", invalid="ignore"):
-            local = np.abs(a_new - c_new) < 1e-3
-            small = local & (np.abs(fm) * np.abs(a_new - c_new) < xtol * np.abs(fa_new - fc_new))
-        done = done | ((tl > 0.5) | (fm == 0.0)) | small | ~np.isfinite(ft)
+            tn = np.where(iqi & np.isfinite(tn), tn, 0.5)
+            t = np.minimum(np.maximum(tn, tl), 1.0 - tl)
+            # Besides Chandrupatla's bracket test, stop when the newest two iterates are close
+            # and their secant slope puts the best point within xtol of the root
+            # (|f| / |f'| < xtol): this saves the iterations that only shrink the far side of
+            # the bracket.
+            step = np.abs(xt - c_new)
+            small = (step < 1e-3) & (np.abs(fm) * step < xtol * np.abs(ft - fc_new))
+            finished = (tl > 0.5) | (fm == 0.0) | small | ~np.isfinite(ft)
+            if any_done:
+                keep = ~done
+                a, b, c = np.where(keep, xt, a), np.where(keep, b_new, b), np.where(keep, c_new, c)
+                fa_, fb_ = np.where(keep, ft, fa_), np.where(keep, fb_new, fb_)
+                fc, x = np.where(keep, fc_new, fc), np.where(keep, xm, x)
+                done = done | finished
+            else:
+                a, b, c, fa_, fb_, fc, x = xt, b_new, c_new, ft, fb_new, fc_new, xm
+                done = finished
     converged = done & np.isfinite(x)
     return x, converged
 
