@@ -5,8 +5,7 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
 
-from propnoise.bemt import (InflowComp, LoadsComp, MeshComp, PowerEfficiencyComp,
-                            ThrustTorqueComp)
+from propnoise.bemt import MeshComp, PowerEfficiencyComp, ThrustTorqueComp
 from propnoise.bemt import _dual as dual
 from propnoise.bemt import kernels
 from _cases import AIRFOIL, x57_problem

@@ -86,12 +86,6 @@ def seed(values, names):
     return out
 
 
-def _unary(x, f, df):
-    if isinstance(x, Dual):
-        return Dual(f(x.v), x.g * df(x.v))
-    return f(x)
-
-
 def sin(x):
     if isinstance(x, Dual):
         return Dual(np.sin(x.v), x.g * np.cos(x.v))
