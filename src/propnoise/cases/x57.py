@@ -41,7 +41,7 @@ INITIAL_TWIST_TIP_DEG = 25.0
 TIP_MACH_MAX = 0.9
 TIP_MACH_HARD_LIMIT = 0.97
 OMEGA_MIN_RAD_S = 50.0
-NUM_TIMES = 64
+NUM_TIMES = 32
 
 OPTIMIZERS = ("SLSQP", "SNOPT", "IPOPT")
 
@@ -198,9 +198,10 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
         promotes=["*"])
 
     # Scaling: chord in 10 cm units, twist in radians, omega in units of the cruise value, so
-    # every scaled design variable is O(1); the objective is the efficiency in percent; thrust
-    # is scaled by its target, and OASPL is measured in dB from the reference, so that SLSQP's
-    # (absolute) tolerances mean the same thing at every point of the sweep.
+    # every scaled design variable is O(1); the objective is -10 * efficiency (with tol=1e-6 the
+    # efficiency is converged to ~1e-7; scaling it up further made SLSQP's line searches stall);
+    # thrust is scaled by its target, and OASPL is measured in dB from the reference, so that
+    # SLSQP's (absolute) tolerances mean the same thing at every point of the sweep.
     model.add_design_var("chord", lower=CHORD_BOUNDS_M[0], upper=CHORD_BOUNDS_M[1], ref=0.1,
                          units="m")
     model.add_design_var("theta", lower=np.deg2rad(TWIST_BOUNDS_DEG[0]),
@@ -213,7 +214,7 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
                              upper=omega_upper_bound(diameter_max, c0), ref=OMEGA_RAD_S,
                              units="rad/s")
         model.add_constraint("tip_mach", upper=TIP_MACH_MAX, ref=1.0)
-    model.add_objective("efficiency", ref=-0.01)
+    model.add_objective("efficiency", ref=-0.1)
     model.add_constraint("thrust", equals=THRUST_N, ref=THRUST_N, units="N")
     if delta_oaspl_db is not None:
         model.add_constraint("oaspl", equals=float(oaspl_ref_db) + float(delta_oaspl_db),
