@@ -8,7 +8,7 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_check_tota
 from propnoise.bemt import MeshComp, PowerEfficiencyComp, ThrustTorqueComp
 from propnoise.bemt import _dual as dual
 from propnoise.bemt import kernels
-from _cases import AIRFOIL, x57_problem
+from bemt_cases import AIRFOIL, x57_problem
 
 DESIGN = ["chord", "theta", "omega", "v", "Rhub", "Rtip"]
 OUTPUTS = ["thrust", "torque", "efficiency"]

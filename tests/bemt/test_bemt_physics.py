@@ -5,7 +5,7 @@ import pytest
 
 from propnoise.airfoils import AnalyticAirfoil
 from propnoise.bemt import kernels
-from _cases import AIRFOIL, X57, x57_problem
+from bemt_cases import AIRFOIL, X57, x57_problem
 
 
 def test_solution_satisfies_blade_element_and_momentum_balances():

@@ -9,7 +9,7 @@ from propnoise.airfoils.protocol import AirfoilCoefficients
 from propnoise.bemt import (BEMTConvergenceError, BEMTGroup, InflowComp, MeshComp,
                             ThrustTorqueComp, kernels)
 from propnoise.errors import InputRangeError
-from _cases import AIRFOIL, X57, x57_problem
+from bemt_cases import AIRFOIL, X57, x57_problem
 
 STALLING = AnalyticAirfoil(cl_alpha=5.8, alpha0=np.deg2rad(-2.0), cd0=0.009, cd1=-0.002,
                            cd2=0.05, re_ref=5e5, prandtl_glauert=False)
