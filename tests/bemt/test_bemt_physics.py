@@ -157,3 +157,27 @@ def test_residual_is_zero_and_root_is_in_first_quadrant():
     # alpha = theta - phi and positive power absorbed at cruise.
     np.testing.assert_allclose(p["alpha"], p["theta"] - phi, rtol=0, atol=1e-15)
     assert p["power"][0] == pytest.approx(p["torque"][0] * X57["omega"], rel=1e-14)
+
+
+def test_buhl_region_joins_momentum_region_continuously():
+    """At k = -2/3 (a_t = 0.4) Buhl's empirical correction meets momentum theory, for any F."""
+    s = np.array([0.1, 0.3, 0.7, 0.9])
+    for F in (1.0, 0.8, 0.4):
+        Fa = np.full_like(s, F)
+        for delta in (1e-7, -1e-7):
+            qcn = -2.0 / 3.0 * s * (1.0 + delta)
+            buhl = kernels._buhl_term(s, qcn, Fa, np.ones(s.shape, bool))
+            momentum = s - qcn  # sin(phi) (1 - k)
+            np.testing.assert_allclose(buhl, momentum, rtol=1e-6)
+    # Inside the region, a_t satisfies Buhl's empirical thrust curve (M. L. Buhl, NREL/TP-500-
+    # 36834, 2005): CT = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2, with the local thrust
+    # coefficient of the blade elements CT = 4 F k_t (1 - a)^2 (k_t = -k, turbine frame).
+    for F in (1.0, 0.8, 0.5):
+        kt = np.array([0.7, 0.9, 1.2, 2.0, 5.0])
+        s2 = np.full_like(kt, 0.4)
+        a = 1.0 - s2 / kernels._buhl_term(s2, -kt * s2, np.full_like(kt, F),
+                                          np.ones(kt.shape, bool))
+        ct_elements = 4.0 * F * kt * (1.0 - a) ** 2
+        ct_buhl = 8.0 / 9.0 + (4.0 * F - 40.0 / 9.0) * a + (50.0 / 9.0 - 4.0 * F) * a**2
+        np.testing.assert_allclose(ct_elements, ct_buhl, rtol=1e-12)
+        assert np.all((a > 0.4) & np.isfinite(a))
