@@ -1,0 +1,174 @@
+"""Readers for airfoil polar tables and Selig-format coordinate files, with strict checks.
+
+Every malformed input raises a ``ValueError`` naming the file and, where there is one, the line.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+REQUIRED_COLUMNS = ("Re", "alpha_deg", "cl", "cd")
+MIN_POINTS_PER_RE = 8
+
+
+@dataclass
+class PolarTable:
+    """Polars at several Reynolds numbers, as read from a polar file.
+
+    Attributes
+    ----------
+    path : Path
+        The file read.
+    reynolds : ndarray, (num_re,)
+        Reynolds numbers, increasing.
+    alpha : list of ndarray
+        Angles of attack per Reynolds number, rad, strictly increasing.
+    cl, cd : list of ndarray
+        Lift and drag coefficients per Reynolds number.
+    header : dict
+        ``key: value`` pairs of the ``#`` header lines.
+    """
+
+    path: Path
+    reynolds: np.ndarray
+    alpha: list
+    cl: list
+    cd: list
+    header: dict = field(default_factory=dict)
+
+
+def read_polar_file(path):
+    """Read a polar table (format in ``data/airfoils/README.md``).
+
+    Raises
+    ------
+    ValueError
+        Missing file; no ``# columns:`` line or a required column missing; a row with the
+        wrong number of columns or a non-numeric entry; a non-finite value, Re <= 0 or cd <= 0;
+        alpha not strictly increasing within one Reynolds number; rows of one Reynolds
+        number not contiguous; fewer than 8 points for a Reynolds number. The message names
+        the file and the line.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"airfoil polar file '{path}' does not exist")
+    try:
+        lines = path.read_text().splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"airfoil polar file '{path}' cannot be read: {exc}") from exc
+
+    header, columns, rows, line_numbers = {}, None, [], []
+    for lineno, raw in enumerate(lines, start=1):
+        text = raw.strip()
+        if not text:
+            continue
+        if text.startswith("#"):
+            body = text[1:].strip()
+            if ":" in body:
+                key, value = body.split(":", 1)
+                key = key.strip().lower()
+                header[key] = value.strip()
+                if key == "columns":
+                    columns = value.split()
+                    missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+                    if missing:
+                        raise ValueError(f"{path}, line {lineno}: the columns line lacks "
+                                         f"required column(s) {missing}; got {columns}")
+            continue
+        if columns is None:
+            raise ValueError(f"{path}, line {lineno}: data before the '# columns: ...' line "
+                             f"(required columns: {' '.join(REQUIRED_COLUMNS)})")
+        parts = text.split()
+        if len(parts) != len(columns):
+            raise ValueError(f"{path}, line {lineno}: expected {len(columns)} columns "
+                             f"({' '.join(columns)}), got {len(parts)}: '{text}'")
+        try:
+            values = [float(p) for p in parts]
+        except ValueError:
+            raise ValueError(f"{path}, line {lineno}: non-numeric entry in '{text}'") from None
+        if not all(np.isfinite(values)):
+            raise ValueError(f"{path}, line {lineno}: non-finite entry in '{text}'")
+        rows.append(values)
+        line_numbers.append(lineno)
+    if columns is None:
+        raise ValueError(f"{path}: no '# columns: ...' header line")
+    if not rows:
+        raise ValueError(f"{path}: no data rows")
+
+    data = np.array(rows)
+    ln = np.array(line_numbers)
+    col = {name: columns.index(name) for name in REQUIRED_COLUMNS}
+    re_col, a_col = data[:, col["Re"]], data[:, col["alpha_deg"]]
+    for name, bad in (("Re", re_col <= 0), ("cd", data[:, col["cd"]] <= 0)):
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ValueError(f"{path}, line {ln[i]}: {name} must be > 0")
+
+    # Rows come in contiguous groups of one Reynolds number.
+    starts = np.concatenate([[0], np.nonzero(np.diff(re_col))[0] + 1, [len(re_col)]])
+    reynolds, alpha, cl, cd = [], [], [], []
+    for a, b in zip(starts[:-1], starts[1:]):
+        re_value = re_col[a]
+        if re_value in reynolds:
+            raise ValueError(f"{path}, line {ln[a]}: rows of Re = {re_value:g} are not "
+                             "contiguous")
+        if b - a < MIN_POINTS_PER_RE:
+            raise ValueError(f"{path}, line {ln[a]}: only {b - a} points for Re = "
+                             f"{re_value:g}; at least {MIN_POINTS_PER_RE} are needed")
+        steps = np.diff(a_col[a:b])
+        if np.any(steps <= 0):
+            i = a + 1 + int(np.argmax(steps <= 0))
+            raise ValueError(f"{path}, line {ln[i]}: alpha_deg must increase strictly within "
+                             f"Re = {re_value:g} (got {a_col[i - 1]:g} then {a_col[i]:g})")
+        reynolds.append(re_value)
+        alpha.append(np.radians(a_col[a:b]))
+        cl.append(data[a:b, col["cl"]].copy())
+        cd.append(data[a:b, col["cd"]].copy())
+    order = np.argsort(reynolds)
+    return PolarTable(path=path, reynolds=np.array(reynolds)[order],
+                      alpha=[alpha[i] for i in order], cl=[cl[i] for i in order],
+                      cd=[cd[i] for i in order], header=header)
+
+
+def read_selig_coordinates(path):
+    """Read a Selig-format coordinate file: a name line, then ``x y`` pairs.
+
+    Returns
+    -------
+    name : str
+    xy : ndarray, (num_points, 2)
+        Coordinates over chord, trailing edge -> upper surface -> leading edge -> lower surface.
+
+    Raises
+    ------
+    ValueError
+        Missing file, a line without exactly two numbers, non-finite values, or fewer than 10
+        points; the message names the file and the line.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"airfoil coordinate file '{path}' does not exist")
+    lines = path.read_text().splitlines()
+    if not lines:
+        raise ValueError(f"{path}: empty coordinate file")
+    name = lines[0].strip()
+    points = []
+    for lineno, raw in enumerate(lines[1:], start=2):
+        text = raw.strip()
+        if not text:
+            continue
+        parts = text.split()
+        try:
+            if len(parts) != 2:
+                raise ValueError
+            x, y = float(parts[0]), float(parts[1])
+        except ValueError:
+            raise ValueError(f"{path}, line {lineno}: expected two numbers 'x y', got "
+                             f"'{text}'") from None
+        if not (np.isfinite(x) and np.isfinite(y)):
+            raise ValueError(f"{path}, line {lineno}: non-finite coordinate '{text}'")
+        points.append((x, y))
+    if len(points) < 10:
+        raise ValueError(f"{path}: only {len(points)} coordinate points; at least 10 needed")
+    return name, np.array(points)

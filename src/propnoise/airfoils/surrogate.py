@@ -1,0 +1,280 @@
+"""Smooth (alpha, log Re) surrogate of extended polar tables: SMT fit, disk cache, fast grid.
+
+How the airfoil model is built (once per data file and settings):
+
+1. Each polar of the table is extended to ±180 deg with Viterna–Janetzke
+   (:func:`propnoise.airfoils.viterna.extend_polar`).
+2. SMT's RMTB (regularized minimal-energy tensor-product B-splines) is fitted to ``cl`` and to
+   ``log(cd)`` over ``(alpha, log10 Re)``. Fitting the logarithm of the drag keeps ``cd``
+   positive and makes the fit error relative, which is what matters for a drag bucket of
+   0.005 next to deep-stall values near 1.3.
+3. The fit is sampled onto a fine uniform ``(alpha, log10 Re)`` grid: values, both first
+   derivatives from SMT, and the cross derivative (central difference of SMT's alpha
+   derivative in log Re). A bicubic Hermite patch per cell (C1 across cells) interpolates
+   these samples. Evaluating it is a gather and a few small products in numpy, about ten
+   times faster than SMT's own predict, and its derivatives are exact for what it evaluates.
+4. The grid samples are cached on disk (see :func:`default_cache_dir`), keyed by a hash of
+   the table file's bytes and every setting; a missing, stale, unreadable or corrupt cache
+   file is rebuilt, never trusted.
+
+Evaluation is complex-step safe: cell indices come from the real parts, the polynomials are
+evaluated with the (complex) local coordinates.
+"""
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from propnoise.airfoils.viterna import extend_polar
+
+CACHE_FORMAT_VERSION = 1
+CACHE_ENV_VAR = "PROPNOISE_CACHE_DIR"
+
+#: Settings of the SMT fit and of the evaluation grid (all enter the cache key).
+DEFAULT_SETTINGS = {
+    "extension_step_deg": 1.0,
+    "rmtb_order": 4,
+    "rmtb_num_ctrl_alpha": 720,
+    "rmtb_num_ctrl_log_re": 12,
+    "rmtb_energy_weight": 1e-8,
+    "rmtb_regularization_weight": 0.0,
+    "rmtb_nonlinear_maxiter": 10,
+    "grid_alpha_step_deg": 0.25,
+    "grid_num_log_re": 31,
+    "cross_derivative_step_log_re": 1e-4,
+}
+
+# Hermite basis: p(t) = [1 t t^2 t^3] M [p0 p1 p0' p1']^T on a unit cell.
+_HERMITE = np.array([[1.0, 0.0, 0.0, 0.0],
+                     [0.0, 0.0, 1.0, 0.0],
+                     [-3.0, 3.0, -2.0, -1.0],
+                     [2.0, -2.0, 1.0, 1.0]])
+
+
+def default_cache_dir():
+    """``$PROPNOISE_CACHE_DIR`` if set, else the platform's per-user cache folder + propnoise."""
+    env = os.environ.get(CACHE_ENV_VAR)
+    if env:
+        return Path(env)
+    if sys.platform == "win32":
+        base = Path(os.environ.get("LOCALAPPDATA", Path.home() / "AppData" / "Local"))
+        return base / "propnoise" / "Cache"
+    if sys.platform == "darwin":
+        return Path.home() / "Library" / "Caches" / "propnoise"
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "propnoise"
+
+
+def cache_key(table_bytes, cd_max, settings):
+    """Hash of everything the fitted grid depends on (data, CDmax, settings, code versions)."""
+    import smt
+
+    h = hashlib.sha256()
+    h.update(table_bytes)
+    meta = {"cd_max": float(cd_max), "settings": settings, "format": CACHE_FORMAT_VERSION,
+            "smt": getattr(smt, "__version__", "?")}
+    h.update(json.dumps(meta, sort_keys=True).encode())
+    return h.hexdigest()
+
+
+class HermiteGrid:
+    """Bicubic Hermite interpolant of two outputs on a uniform (alpha, log10 Re) grid.
+
+    Parameters
+    ----------
+    alpha0, alpha_step : float
+        First node and spacing in alpha, rad.
+    y0, y_step : float
+        First node and spacing in log10(Re).
+    nodes : ndarray, (2, num_alpha, num_y, 4)
+        Per output (cl, log cd) and node: value, d/dalpha, d/dy, d2/dalpha dy.
+    """
+
+    def __init__(self, alpha0, alpha_step, y0, y_step, nodes):
+        self.alpha0, self.alpha_step = float(alpha0), float(alpha_step)
+        self.y0, self.y_step = float(y0), float(y_step)
+        self.nodes = nodes
+        n_out, na, ny, _ = nodes.shape
+        self.num_alpha, self.num_y = na, ny
+        self.y_max = self.y0 + (ny - 1) * self.y_step
+        # Scale derivatives to the unit cell and assemble the 4x4 coefficient matrix per cell:
+        # G = [[f00, f01, fu00, fu01], [f10, f11, fu10, fu11], [ft00, ...], [ft10, ...]].
+        f = nodes[..., 0]
+        ft = nodes[..., 1] * self.alpha_step
+        fu = nodes[..., 2] * self.y_step
+        ftu = nodes[..., 3] * self.alpha_step * self.y_step
+        G = np.empty((n_out, na - 1, ny - 1, 4, 4))
+        for r, (arr_v, arr_t) in enumerate(((f, ft), (fu, ftu))):
+            # columns 0,1 hold values (r=0) at u=0,1; columns 2,3 u-derivatives (r=1)
+            c0 = 2 * r
+            G[..., 0, c0] = arr_v[:, :-1, :-1]
+            G[..., 0, c0 + 1] = arr_v[:, :-1, 1:]
+            G[..., 1, c0] = arr_v[:, 1:, :-1]
+            G[..., 1, c0 + 1] = arr_v[:, 1:, 1:]
+            G[..., 2, c0] = arr_t[:, :-1, :-1]
+            G[..., 2, c0 + 1] = arr_t[:, :-1, 1:]
+            G[..., 3, c0] = arr_t[:, 1:, :-1]
+            G[..., 3, c0 + 1] = arr_t[:, 1:, 1:]
+        coef = _HERMITE @ G @ _HERMITE.T          # (n_out, na-1, ny-1, 4_t, 4_u)
+        # Polynomial coefficients of the value and of its two derivatives (degree-reduced,
+        # zero-padded), so that one Horner pass in u and one in t yield all three at once.
+        k = np.arange(1.0, 4.0)
+        coef_du = np.zeros_like(coef)
+        coef_du[..., :, :3] = coef[..., :, 1:] * k
+        coef_dt = np.zeros_like(coef)
+        coef_dt[..., :3, :] = coef[..., 1:, :] * k[:, None]
+        kinds = np.concatenate([coef, coef_du, coef_dt], axis=0)   # (3*n_out, cells.., 4, 4)
+        # One row per cell, laid out (u power, t power, kind) so that one gather fetches
+        # everything a point needs and both Horner passes work on contiguous 2-D slices
+        # (measured about 2.5x faster than broadcasting over (n, kind, 4) blocks).
+        self.num_out = n_out
+        self.num_kinds = 3 * n_out
+        self.coef = np.ascontiguousarray(
+            kinds.transpose(1, 2, 4, 3, 0).reshape((na - 1) * (ny - 1), 4, 4 * 3 * n_out))
+
+    def evaluate(self, alpha, y, y_inside):
+        """Values and derivatives at flat arrays ``alpha`` (rad) and ``y`` (log10 Re).
+
+        ``alpha`` must lie in [-pi, pi] and ``y`` in the grid's range (callers wrap and clamp);
+        ``y_inside`` (bool) marks the points where ``y`` was not clamped, elsewhere the y
+        derivative is returned as zero. Complex inputs are fine (cells from the real parts).
+
+        Returns
+        -------
+        val, dval_dalpha, dval_dy : ndarray, (n, 2)
+        """
+        s = (alpha - self.alpha0) * (1.0 / self.alpha_step)
+        v = (y - self.y0) * (1.0 / self.y_step)
+        i = np.floor(np.real(s)).astype(np.intp)
+        j = np.floor(np.real(v)).astype(np.intp)
+        np.minimum(np.maximum(i, 0, out=i), self.num_alpha - 2, out=i)
+        np.minimum(np.maximum(j, 0, out=j), self.num_y - 2, out=j)
+        t = (s - i)[:, None]
+        u = (v - j)[:, None]
+        C = self.coef.take(i * (self.num_y - 1) + j, axis=0)    # (n, 4_u, 4_t * kinds)
+        P = C[:, 3] * u
+        P += C[:, 2]
+        P *= u
+        P += C[:, 1]
+        P *= u
+        P += C[:, 0]                                             # (n, 4_t * kinds)
+        k = self.num_kinds
+        R = P[:, 3 * k:] * t
+        R += P[:, 2 * k:3 * k]
+        R *= t
+        R += P[:, k:2 * k]
+        R *= t
+        R += P[:, :k]                                            # (n, kinds)
+        n_out = self.num_out
+        val = R[:, :n_out]
+        dval_dy = R[:, n_out:2 * n_out] * (y_inside[:, None] * (1.0 / self.y_step))
+        dval_da = R[:, 2 * n_out:] * (1.0 / self.alpha_step)
+        return val, dval_da, dval_dy
+
+
+def fit_grid(table, cd_max, settings):
+    """Extend, fit with SMT RMTB and sample onto the Hermite grid. Returns the node array
+    and the grid description ``(alpha0, alpha_step, y0, y_step)``."""
+    from smt.surrogate_models import RMTB
+
+    step = np.radians(settings["extension_step_deg"])
+    xs, ys = [], []
+    for re_number, a, cl, cd in zip(table.reynolds, table.alpha, table.cl, table.cd):
+        ae, cle, cde = extend_polar(a, cl, cd, cd_max, step=step)
+        xs.append(np.column_stack([ae, np.full(ae.size, np.log10(re_number))]))
+        ys.append(np.column_stack([cle, np.log(cde)]))
+    x, yt = np.vstack(xs), np.vstack(ys)
+    y_lo, y_hi = np.log10(table.reynolds[0]), np.log10(table.reynolds[-1])
+    if y_hi <= y_lo:
+        raise ValueError(f"{table.path}: the table needs at least two Reynolds numbers")
+    model = RMTB(xlimits=np.array([[-np.pi, np.pi], [y_lo, y_hi]]),
+                 order=settings["rmtb_order"],
+                 num_ctrl_pts=[settings["rmtb_num_ctrl_alpha"],
+                               settings["rmtb_num_ctrl_log_re"]],
+                 energy_weight=settings["rmtb_energy_weight"],
+                 regularization_weight=settings["rmtb_regularization_weight"],
+                 nonlinear_maxiter=settings["rmtb_nonlinear_maxiter"],
+                 print_global=False)
+    model.set_training_values(x, yt)
+    model.train()
+
+    na = int(round(360.0 / settings["grid_alpha_step_deg"])) + 1
+    ny = settings["grid_num_log_re"]
+    ga = np.linspace(-np.pi, np.pi, na)
+    gy = np.linspace(y_lo, y_hi, ny)
+    A, Y = np.meshgrid(ga, gy, indexing="ij")
+    pts = np.column_stack([A.ravel(), Y.ravel()])
+    d = settings["cross_derivative_step_log_re"]
+    f = model.predict_values(pts)
+    fa = model.predict_derivatives(pts, 0)
+    fy = model.predict_derivatives(pts, 1)
+    # Cross derivative by central differences of SMT's alpha derivative, one-sided at the
+    # ends of the Reynolds range (SMT does not extrapolate past xlimits).
+    up = pts.copy()
+    dn = pts.copy()
+    up[:, 1] = np.minimum(up[:, 1] + d, y_hi)
+    dn[:, 1] = np.maximum(dn[:, 1] - d, y_lo)
+    fay = (model.predict_derivatives(up, 0) - model.predict_derivatives(dn, 0)) / \
+        (up[:, 1] - dn[:, 1])[:, None]
+    nodes = np.stack([f, fa, fy, fay], axis=-1)              # (na*ny, 2, 4)
+    nodes = np.moveaxis(nodes.reshape(na, ny, 2, 4), 2, 0)   # (2, na, ny, 4)
+    return nodes, (-np.pi, ga[1] - ga[0], y_lo, gy[1] - gy[0])
+
+
+def load_or_fit_grid(table, cd_max, settings, cache_dir, name):
+    """The Hermite grid for ``table`` from the cache, fitting (and caching) it if needed.
+
+    Returns
+    -------
+    grid : HermiteGrid
+    info : dict
+        ``cache_file`` (Path or None), ``from_cache`` (bool), ``key`` (str).
+    """
+    key = cache_key(table.path.read_bytes(), cd_max, settings)
+    cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    cache_file = cache_dir / f"{name}-{key[:20]}.npz"
+    grid = _read_cache(cache_file, key)
+    if grid is not None:
+        return grid, {"cache_file": cache_file, "from_cache": True, "key": key}
+    nodes, (a0, ha, y0, hy) = fit_grid(table, cd_max, settings)
+    try:
+        cache_dir.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=cache_dir, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, key=np.array(key), grid=np.array([a0, ha, y0, hy]), nodes=nodes)
+        os.replace(tmp, cache_file)   # atomic: a reader never sees a half-written file
+        written = cache_file
+    except OSError as exc:
+        warnings.warn(f"propnoise: could not write the airfoil fit cache in {cache_dir} "
+                      f"({exc}); the fit will be redone next time", RuntimeWarning,
+                      stacklevel=3)
+        written = None
+    return HermiteGrid(a0, ha, y0, hy, nodes), {"cache_file": written, "from_cache": False,
+                                                "key": key}
+
+
+def _read_cache(path, key):
+    """A HermiteGrid from ``path`` if it exists, is readable and matches ``key``; else None."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if str(z["key"]) != key:
+                raise ValueError("key mismatch")
+            a0, ha, y0, hy = (float(v) for v in z["grid"])
+            nodes = np.array(z["nodes"], dtype=float)
+        if (nodes.ndim != 4 or nodes.shape[0] != 2 or nodes.shape[3] != 4
+                or min(nodes.shape[1:3]) < 2 or not np.all(np.isfinite(nodes))
+                or not (ha > 0 and hy > 0)
+                or not np.isclose(a0 + (nodes.shape[1] - 1) * ha, np.pi)):
+            raise ValueError("inconsistent contents")
+        return HermiteGrid(a0, ha, y0, hy, nodes)
+    except Exception as exc:  # noqa: BLE001 - any unreadable cache is simply rebuilt
+        warnings.warn(f"propnoise: ignoring unusable airfoil fit cache {path} ({exc}); "
+                      "refitting", RuntimeWarning, stacklevel=3)
+        return None

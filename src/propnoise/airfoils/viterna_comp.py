@@ -1,0 +1,88 @@
+"""OpenMDAO wrapper of the Viterna–Janetzke post-stall extension."""
+
+import numpy as np
+import openmdao.api as om
+
+from propnoise.airfoils.viterna import viterna_extension
+from propnoise.errors import InputRangeError, check_positive_option
+
+
+class ViternaComp(om.ExplicitComponent):
+    """Post-stall lift and drag on a fixed angle grid from the stall point (Viterna–Janetzke).
+
+    See :mod:`propnoise.airfoils.viterna` for the formulas (NASA TM-82944).
+
+    Options
+    -------
+    num_nodes : int
+        Number of independent polars (operating points).
+    alpha : ndarray, (num_points,)
+        Extension grid, rad, on the stall side of every node's stall angle (all above a
+        positive stall angle up to pi, or all below a negative one down to -pi).
+
+    Inputs
+    ------
+    alpha_stall : (num_nodes,) rad
+        Stall-point angle of attack, 0 < |alpha_stall| < pi/2.
+    cl_stall, cd_stall : (num_nodes,)
+        Lift and drag coefficients at the stall point.
+    cd_max : (num_nodes,)
+        Drag coefficient at 90 degrees (1.11 + 0.018 AR in Viterna & Janetzke).
+
+    Outputs
+    -------
+    cl, cd : (num_nodes, num_points)
+        Extended coefficients on the grid.
+
+    Each output row depends only on its own node's four inputs, so every partial is a sparse
+    block column. Complex-step safe.
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, default=1)
+        self.options.declare("alpha", types=np.ndarray, desc="extension grid, rad")
+
+    def setup(self):
+        n = self.options["num_nodes"]
+        check_positive_option("num_nodes", n)
+        grid = np.asarray(self.options["alpha"], dtype=float).ravel()
+        if grid.size == 0 or not np.all(np.isfinite(grid)) or np.any(np.abs(grid) > np.pi):
+            raise ValueError("option 'alpha' must be a non-empty grid of finite angles in "
+                             "[-pi, pi] rad")
+        self._grid = grid
+        p = grid.size
+        self.add_input("alpha_stall", val=np.full(n, np.radians(15.0)), units="rad")
+        self.add_input("cl_stall", val=np.full(n, 1.4))
+        self.add_input("cd_stall", val=np.full(n, 0.03))
+        self.add_input("cd_max", val=np.full(n, 1.3))
+        self.add_output("cl", val=np.zeros((n, p)))
+        self.add_output("cd", val=np.ones((n, p)))
+        rows = np.arange(n * p)
+        cols = np.repeat(np.arange(n), p)
+        for out in ("cl", "cd"):
+            for name in ("alpha_stall", "cl_stall", "cd_stall", "cd_max"):
+                self.declare_partials(out, name, rows=rows, cols=cols)
+
+    def _evaluate(self, inputs):
+        a_s = inputs["alpha_stall"][:, None]
+        try:
+            return viterna_extension(self._grid[None, :], a_s, inputs["cl_stall"][:, None],
+                                     inputs["cd_stall"][:, None], inputs["cd_max"][:, None])
+        except ValueError as exc:
+            raise InputRangeError(f"{self.msginfo}: {exc}") from None
+
+    def compute(self, inputs, outputs):
+        r = self._evaluate(inputs)
+        outputs["cl"] = r.cl
+        outputs["cd"] = r.cd
+
+    def compute_partials(self, inputs, partials):
+        r = self._evaluate(inputs)
+        partials["cl", "alpha_stall"] = r.dcl_dalpha_stall.ravel()
+        partials["cl", "cl_stall"] = r.dcl_dcl_stall.ravel()
+        partials["cl", "cd_stall"] = 0.0
+        partials["cl", "cd_max"] = r.dcl_dcd_max.ravel()
+        partials["cd", "alpha_stall"] = r.dcd_dalpha_stall.ravel()
+        partials["cd", "cl_stall"] = 0.0
+        partials["cd", "cd_stall"] = r.dcd_dcd_stall.ravel()
+        partials["cd", "cd_max"] = r.dcd_dcd_max.ravel()
