@@ -101,6 +101,8 @@ class InflowComp(om.ImplicitComponent):
         return vals
 
     def apply_nonlinear(self, inputs, outputs, residuals):
+        # A parent Newton solver may call this without solve_nonlinear: check inputs here too.
+        check_station_inputs(*(inputs[k] for k in STATION + NODE), where=self.msginfo)
         vals = self._station_values(inputs, outputs)
         residuals["phi"] = bemt_residual(**vals, **self._section_opts)
 

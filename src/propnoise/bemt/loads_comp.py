@@ -6,7 +6,8 @@ import openmdao.api as om
 from propnoise.bemt import _dual as d
 from propnoise.bemt._common import (broadcast_inputs, declare_section_options,
                                     declare_size_options, station_sparsity, validate_options)
-from propnoise.bemt.kernels import blade_loads
+from propnoise.bemt.kernels import blade_loads, check_station_inputs
+from propnoise.errors import check_finite
 
 STATION = ("phi", "radii", "chord", "theta")
 NODE = ("Rhub", "Rtip", "v", "omega", "rho", "mu", "c0")
@@ -92,6 +93,8 @@ class LoadsComp(om.ExplicitComponent):
                 self._fill.append((out, name, slot))
 
     def compute(self, inputs, outputs):
+        check_station_inputs(*(inputs[k] for k in STATION[1:] + NODE), where=self.msginfo)
+        check_finite("phi", inputs["phi"], where=self.msginfo)
         vals = broadcast_inputs(inputs, STATION, NODE, self._shape)
         res = blade_loads(**vals, **self._section_opts)
         for name in ("alpha", "cl", "cd", "Np", "Tp"):
