@@ -59,8 +59,10 @@ class ViternaComp(om.ExplicitComponent):
         self.add_output("cd", val=np.ones((n, p)))
         rows = np.arange(n * p)
         cols = np.repeat(np.arange(n), p)
-        for out in ("cl", "cd"):
-            for name in ("alpha_stall", "cl_stall", "cd_stall", "cd_max"):
+        # cl does not depend on cd_stall, nor cd on cl_stall.
+        for out, names in (("cl", ("alpha_stall", "cl_stall", "cd_max")),
+                           ("cd", ("alpha_stall", "cd_stall", "cd_max"))):
+            for name in names:
                 self.declare_partials(out, name, rows=rows, cols=cols)
 
     def _evaluate(self, inputs):
@@ -80,9 +82,7 @@ class ViternaComp(om.ExplicitComponent):
         r = self._evaluate(inputs)
         partials["cl", "alpha_stall"] = r.dcl_dalpha_stall.ravel()
         partials["cl", "cl_stall"] = r.dcl_dcl_stall.ravel()
-        partials["cl", "cd_stall"] = 0.0
         partials["cl", "cd_max"] = r.dcl_dcd_max.ravel()
         partials["cd", "alpha_stall"] = r.dcd_dalpha_stall.ravel()
-        partials["cd", "cl_stall"] = 0.0
         partials["cd", "cd_stall"] = r.dcd_dcd_stall.ravel()
         partials["cd", "cd_max"] = r.dcd_dcd_max.ravel()

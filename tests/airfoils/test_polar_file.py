@@ -1,0 +1,124 @@
+"""Malformed airfoil files raise ValueError naming the file and the line."""
+
+import numpy as np
+import pytest
+
+from propnoise.airfoils import load_airfoil
+from propnoise.airfoils.polar_file import read_polar_file, read_selig_coordinates
+
+HEADER = "# test polar\n# columns: Re alpha_deg cl cd\n"
+
+
+def _rows(re_values=(1e5, 1e6), n=10):
+    lines = []
+    for re_number in re_values:
+        for a in np.linspace(-5.0, 15.0, n):
+            lines.append(f"{re_number:g} {a:.3f} {0.1 * a + 0.3:.4f} {0.01 + 1e-4 * a * a:.5f}")
+    return lines
+
+
+def _write(tmp_path, body, name="foil.polar"):
+    path = tmp_path / name
+    path.write_text(body)
+    return path
+
+
+def test_good_file_reads(tmp_path):
+    table = read_polar_file(_write(tmp_path, HEADER + "\n".join(_rows()) + "\n"))
+    np.testing.assert_allclose(table.reynolds, [1e5, 1e6])
+    assert len(table.alpha[0]) == 10
+    np.testing.assert_allclose(np.degrees(table.alpha[1][0]), -5.0)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ValueError, match="nope.polar.*does not exist"):
+        read_polar_file(tmp_path / "nope.polar")
+    with pytest.raises(ValueError, match="nope.polar"):
+        load_airfoil(tmp_path / "nope.polar", cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="no airfoil named 'naca9999'"):
+        load_airfoil("naca9999", cache_dir=tmp_path)
+
+
+def test_wrong_number_of_columns(tmp_path):
+    rows = _rows()
+    rows[4] = rows[4] + " 0.5"
+    path = _write(tmp_path, HEADER + "\n".join(rows))
+    with pytest.raises(ValueError, match=r"foil\.polar, line 7: expected 4 columns"):
+        read_polar_file(path)
+
+
+def test_missing_required_column(tmp_path):
+    path = _write(tmp_path, "# columns: Re alpha_deg cl\n" + "\n".join(_rows()))
+    with pytest.raises(ValueError, match=r"foil\.polar, line 1: .*required column.*cd"):
+        read_polar_file(path)
+
+
+def test_no_columns_line(tmp_path):
+    path = _write(tmp_path, "# a polar\n" + "\n".join(_rows()))
+    with pytest.raises(ValueError, match=r"foil\.polar, line 2: data before"):
+        read_polar_file(path)
+
+
+def test_non_numeric_line(tmp_path):
+    rows = _rows()
+    rows[12] = "1e6 3.0 abc 0.01"
+    path = _write(tmp_path, HEADER + "\n".join(rows))
+    with pytest.raises(ValueError, match=r"foil\.polar, line 15: non-numeric"):
+        read_polar_file(path)
+
+
+def test_non_finite_value(tmp_path):
+    rows = _rows()
+    rows[3] = "1e5 0.5 nan 0.01"
+    with pytest.raises(ValueError, match=r"line 6: non-finite"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows)))
+
+
+def test_too_few_points(tmp_path):
+    rows = _rows(re_values=(1e5,), n=10) + _rows(re_values=(1e6,), n=5)
+    with pytest.raises(ValueError, match=r"foil\.polar, line 13: only 5 points for Re = 1e\+06"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows)))
+
+
+def test_alpha_not_increasing(tmp_path):
+    rows = _rows()
+    rows[5], rows[6] = rows[6], rows[5]
+    with pytest.raises(ValueError, match=r"foil\.polar, line 9: alpha_deg must increase"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows)))
+
+
+def test_negative_drag_and_reynolds(tmp_path):
+    rows = _rows()
+    rows[2] = "1e5 -1.0 0.2 -0.01"
+    with pytest.raises(ValueError, match=r"line 5: cd must be > 0"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows)))
+    rows = _rows()
+    rows[0] = "0 -5.0 0.2 0.01"
+    with pytest.raises(ValueError, match=r"line 3: Re must be > 0"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows), name="b.polar"))
+
+
+def test_reynolds_blocks_not_contiguous(tmp_path):
+    rows = _rows(re_values=(1e5, 1e6, 1e5))
+    with pytest.raises(ValueError, match=r"line 23: rows of Re = 100000 are not contiguous"):
+        read_polar_file(_write(tmp_path, HEADER + "\n".join(rows)))
+
+
+def test_bad_coordinate_file(tmp_path):
+    good = "FOIL\n" + "\n".join(f"{x:.3f} {0.05 * x * (1 - x):.4f}" for x in np.linspace(1, 0, 12))
+    name, xy = read_selig_coordinates(_write(tmp_path, good, "foil.dat"))
+    assert name == "FOIL" and xy.shape == (12, 2)
+    bad = good.splitlines()
+    bad[4] = "0.5 0.1 0.2"
+    with pytest.raises(ValueError, match=r"foil2\.dat, line 5: expected two numbers"):
+        read_selig_coordinates(_write(tmp_path, "\n".join(bad), "foil2.dat"))
+    with pytest.raises(ValueError, match=r"foil3\.dat: only 3 coordinate points"):
+        read_selig_coordinates(_write(tmp_path, "F\n1 0\n0 0\n1 0\n", "foil3.dat"))
+    with pytest.raises(ValueError, match=r"missing\.dat.*does not exist"):
+        read_selig_coordinates(tmp_path / "missing.dat")
+
+
+def test_load_airfoil_needs_coordinates(tmp_path):
+    path = _write(tmp_path, HEADER + "\n".join(_rows()), "lonely.polar")
+    with pytest.raises(ValueError, match=r"lonely\.dat.*does not exist"):
+        load_airfoil(path, cache_dir=tmp_path)
