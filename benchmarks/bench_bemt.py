@@ -156,7 +156,10 @@ def bench_wisdem(repeat):
     assert np.all(np.isfinite(loads[0]["Np"]))
     t = best_time(lambda: plain.distributedAeroLoads(uinf, rpm, 0.0, 0.0), 20, repeat)
     t_d = best_time(lambda: with_derivs.distributedAeroLoads(uinf, rpm, 0.0, 0.0), 20, repeat)
-    return t, t_d
+    # evaluate(): loads plus rotor thrust, torque and power (what BEMTGroup also computes).
+    t_e = best_time(lambda: plain.evaluate([uinf], [rpm], [0.0]), 20, repeat)
+    t_ed = best_time(lambda: with_derivs.evaluate([uinf], [rpm], [0.0]), 20, repeat)
+    return t, t_d, t_e, t_ed
 
 
 def main(argv=None):
@@ -211,6 +214,9 @@ def main(argv=None):
     else:
         print(f"  WISDEM CCBlade distributedAeroLoads        {wis[0] * 1e3:8.3f} ms "
               f"(with derivatives {wis[1] * 1e3:.3f} ms)")
+        print(f"  WISDEM CCBlade evaluate (T, Q, P)          {wis[2] * 1e3:8.3f} ms "
+              f"(with derivatives {wis[3] * 1e3:.3f} ms)")
+    print(f"  BEMTGroup run_model + compute_totals       {(t_run + t_tot) * 1e3:8.3f} ms")
 
 
 if __name__ == "__main__":
