@@ -7,14 +7,20 @@ from propnoise.errors import check_bound
 
 from ._layout import (DEFAULTS, SourceLayout, check_sizes, declare_source_options,
                       default_observer)
-from .f1a_kernels import broadcast_source, chain_to_inputs, local_vector
+from .f1a_kernels import SourceSet, chain_to_inputs, local_vector
 
 
 class F1ASourceSumComp(om.ExplicitComponent):
-    """Base: a pressure summed over blades and elements of a kernel at the emission times."""
+    """Base: a pressure summed over blades and elements of a kernel at the emission times.
 
-    #: names of the (num_nodes, num_radial) element inputs beyond 'radii' (with units)
+    Subclasses define ``element_inputs`` ((name, units, default) of extra (num_nodes,
+    num_radial) inputs), ``node_inputs`` ((name, units) of (num_nodes,) inputs), the output
+    name, and the per-block kernels ``_block_value`` and ``_block_partials``. Work is done in
+    blocks of about ``CHUNK_SOURCES`` sources so temporaries stay in cache.
+    """
+
     element_inputs = ()
+    node_inputs = ()
     output_name = ""
 
     def initialize(self):
@@ -47,55 +53,76 @@ class F1ASourceSumComp(om.ExplicitComponent):
         r, c = lay.xyz_pattern(lay.p_obs, lay.p_rows)
         self.declare_partials(out, "observer_position", rows=r, cols=c)
 
-    _geometry_keys = ("emission_time", "t", "radii", "omega", "v", "c0", "observer_position")
-
-    def _geometry(self, inputs):
-        # compute_partials follows compute at the same point: reuse the trigonometry then.
-        key = [inputs[n] for n in self._geometry_keys]
-        cache = getattr(self, "_geometry_cache", None)
-        if cache is not None and all(np.array_equal(a, b) for a, b in zip(cache[0], key)):
-            return cache[1]
-        geo = self._compute_geometry(inputs)
-        if not np.iscomplexobj(geo[8]):
-            self._geometry_cache = ([np.array(a) for a in key], geo)
-        return geo
-
-    def _compute_geometry(self, inputs):
-        o = self.options
-        T, R, W, V, C, X, phase = broadcast_source(
-            inputs["t"], inputs["radii"], inputs["omega"], inputs["v"], inputs["c0"],
-            inputs["observer_position"], o["num_blades"])
-        tau = inputs["emission_time"]
-        wx, wr, wp, cp, sp = local_vector(tau, T, R, W, V, X, phase, o["observer_motion"])
-        return tau, T, R, W, V, C, X, phase, wx, wr, wp, cp, sp
-
     def _check_common(self, inputs):
         check_bound("omega", inputs["omega"], lower=0.0, units="rad/s", where=self.msginfo)
         check_bound("c0", inputs["c0"], lower=0.0, units="m/s", where=self.msginfo)
 
-    def _set_partials(self, partials, inputs, geo, g_geom, elem_partials, node_extra):
-        """Fill partials from per-source derivatives wrt (wx, wr, wp, R, W, V) and extras.
+    _geometry_keys = ("emission_time", "t", "radii", "omega", "v", "c0", "observer_position")
 
-        ``g_geom``: tuple of 6 per-source arrays already multiplied by the element weights;
-        ``elem_partials``: {input name: per-source array} summed over blades;
-        ``node_extra``: {input name: per-source array} summed over blades and elements.
+    def _blocks(self, inputs):
+        """List of (slice, block sources, emission times, local geometry) per block.
+
+        compute_partials follows compute at the same point, so the geometry (trigonometry) of
+        the last real-valued compute is reused when the inputs are unchanged.
         """
-        tau, T, R, W, V, C, X, phase, wx, wr, wp, cp, sp = geo
+        key = [inputs[n] for n in self._geometry_keys]
+        cache = getattr(self, "_geometry_cache", None)
+        if cache is not None and all(np.array_equal(a, b) for a, b in zip(cache[0], key)):
+            return cache[1]
+        o = self.options
+        src = SourceSet(inputs["t"], inputs["radii"], inputs["omega"], inputs["v"],
+                        inputs["c0"], inputs["observer_position"], o["num_blades"])
+        tau = inputs["emission_time"].reshape((src.num_p,) + self.layout.src_shape[3:])
+        blocks = []
+        for sl in src.blocks():
+            b = src.take(sl)
+            geo = local_vector(tau[sl], b.T, b.R, b.W, b.V, b.X, b.phase, o["observer_motion"])
+            blocks.append((sl, b, tau[sl], geo))
+        if not np.iscomplexobj(tau):
+            self._geometry_cache = ([np.array(a) for a in key], blocks)
+        return blocks
+
+    def compute(self, inputs, outputs):
+        self._check_inputs(inputs)
+        out = np.empty(self.layout.n_p, dtype=inputs["emission_time"].dtype)
+        for sl, b, tau, geo in self._blocks(inputs):
+            out[sl] = np.sum(self._block_value(inputs, b, geo), axis=(1, 2))
+        outputs[self.output_name] = out.reshape(self.layout.p_shape)
+
+    def compute_partials(self, inputs, partials):
         lay = self.layout
         out = self.output_name
-        shape = lay.src_shape
-        d = chain_to_inputs(g_geom, tau, T, R, W, V, X, phase, wr, wp, cp, sp,
-                            self.options["observer_motion"])
-        full = {k: np.broadcast_to(v, shape) for k, v in d.items() if v is not None}
-        partials[out, "emission_time"] = full["tau"].ravel()
-        if "t" in full:
-            partials[out, "t"] = full["t"].sum(axis=(3, 4)).ravel()
-        partials[out, "radii"] = full["radii"].sum(axis=3).ravel()
-        for name, val in elem_partials.items():
-            partials[out, name] = np.broadcast_to(val, shape).sum(axis=3).ravel()
-        partials[out, "omega"] = full["omega"].sum(axis=(3, 4)).ravel()
-        partials[out, "v"] = full["v"].sum(axis=(3, 4)).ravel()
-        for name, val in node_extra.items():
-            partials[out, name] = np.broadcast_to(val, shape).sum(axis=(3, 4)).ravel()
-        partials[out, "observer_position"] = np.stack(
-            [full[k].sum(axis=(3, 4)) for k in ("x0", "y0", "z0")], axis=-1).ravel()
+        motion = self.options["observer_motion"]
+        names_elem = ["radii"] + [e[0] for e in self.element_inputs]
+        names_node = [n[0] for n in self.node_inputs]
+        dtype = inputs["emission_time"].dtype
+        src_part = np.empty((lay.n_p, lay.nb, lay.nr), dtype=dtype)
+        elem = {n: np.empty((lay.n_p, lay.nr), dtype=dtype) for n in names_elem}
+        node = {n: np.empty(lay.n_p, dtype=dtype) for n in names_node}
+        obs = np.empty((lay.n_p, 3), dtype=dtype)
+        t_part = np.empty(lay.n_p, dtype=dtype)
+        for sl, b, tau, geo in self._blocks(inputs):
+            wx, wr, wp, cp, sp = geo
+            g_geom, g_elem, g_node = self._block_partials(inputs, b, geo)
+            d = chain_to_inputs(g_geom, tau, b.T, b.R, b.W, b.V, b.X, b.phase, wr, wp, cp, sp,
+                                motion)
+            src_part[sl] = d["tau"]
+            if d["t"] is not None:
+                t_part[sl] = d["t"].sum(axis=(1, 2))
+            elem["radii"][sl] = d["radii"].sum(axis=1)
+            for name, val in g_elem.items():
+                elem[name][sl] = np.broadcast_to(val, tau.shape).sum(axis=1)
+            node["omega"][sl] = d["omega"].sum(axis=(1, 2))
+            node["v"][sl] = d["v"].sum(axis=(1, 2))
+            for name, val in g_node.items():
+                node[name][sl] = np.broadcast_to(val, tau.shape).sum(axis=(1, 2))
+            for k, key in enumerate(("x0", "y0", "z0")):
+                obs[sl, k] = np.broadcast_to(d[key], tau.shape).sum(axis=(1, 2))
+        partials[out, "emission_time"] = src_part.ravel()
+        if motion == "with_hub":
+            partials[out, "t"] = t_part
+        for name in names_elem:
+            partials[out, name] = elem[name].ravel()
+        for name in names_node:
+            partials[out, name] = node[name]
+        partials[out, "observer_position"] = obs.ravel()

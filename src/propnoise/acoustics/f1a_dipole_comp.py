@@ -1,7 +1,5 @@
 """Compact F1A dipole (loading) noise of the lifting line, near-field term included."""
 
-import numpy as np
-
 from ._f1a_base import F1ASourceSumComp
 from .f1a_kernels import dipole_kernel
 
@@ -32,25 +30,20 @@ class F1ADipoleComp(F1ASourceSumComp):
     node_inputs = (("omega", "rad/s"), ("v", "m/s"), ("c0", "m/s"))
     output_name = "p_loading"
 
-    @staticmethod
-    def _forces(inputs):
-        return (inputs["force_axial"][:, None, None, None, :],
-                inputs["force_tangential"][:, None, None, None, :])
-
-    def compute(self, inputs, outputs):
+    def _check_inputs(self, inputs):
         self._check_common(inputs)
-        geo = self._geometry(inputs)
-        _, _, R, W, V, C = geo[:6]
-        wx, wr, wp = geo[8:11]
-        fx, ft = self._forces(inputs)
-        outputs["p_loading"] = np.sum(dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft),
-                                      axis=(3, 4))
 
-    def compute_partials(self, inputs, partials):
-        geo = self._geometry(inputs)
-        _, _, R, W, V, C = geo[:6]
-        wx, wr, wp = geo[8:11]
-        fx, ft = self._forces(inputs)
-        _, g = dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft, partials=True)
-        elem = {"force_axial": g[7], "force_tangential": g[8]}
-        self._set_partials(partials, inputs, geo, g[:6], elem, {"c0": g[6]})
+    @staticmethod
+    def _forces(inputs, b):
+        return b.per_element(inputs["force_axial"]), b.per_element(inputs["force_tangential"])
+
+    def _block_value(self, inputs, b, geo):
+        wx, wr, wp = geo[:3]
+        fx, ft = self._forces(inputs, b)
+        return dipole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C, fx, ft)
+
+    def _block_partials(self, inputs, b, geo):
+        wx, wr, wp = geo[:3]
+        fx, ft = self._forces(inputs, b)
+        _, g = dipole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C, fx, ft, partials=True)
+        return g[:6], {"force_axial": g[7], "force_tangential": g[8]}, {"c0": g[6]}

@@ -60,18 +60,58 @@ def blade_phases(num_blades):
     return 2.0 * np.pi * np.arange(num_blades) / num_blades
 
 
-def broadcast_source(t, radii, omega, v, c0, observer_position, num_blades):
-    """Reshape inputs to broadcast over (nn, no, nt, B, nr)."""
-    t = np.asarray(t)
-    R = np.asarray(radii)[:, None, None, None, :]
-    W = np.asarray(omega)[:, None, None, None, None]
-    V = np.asarray(v)[:, None, None, None, None]
-    C = np.asarray(c0)[:, None, None, None, None]
-    xo = np.asarray(observer_position)
-    X = [xo[:, :, i][:, :, None, None, None] for i in range(3)]
-    T = t[:, :, :, None, None]
-    phase = blade_phases(num_blades)[None, None, None, :, None]
-    return T, R, W, V, C, X, phase
+#: Source points per block of work: blocks of this size keep the temporaries of the kernels in
+#: cache, so the cost stays linear in the problem size (one block for the X-57 case).
+CHUNK_SOURCES = 8192
+
+
+class SourceSet:
+    """Inputs laid out per pressure point (node, observer, time) for broadcasting over sources.
+
+    Shapes: ``T``, ``W``, ``V``, ``C`` and the observer coordinates ``X[k]`` (P, 1, 1);
+    ``R`` (P, 1, num_radial); ``phase`` (1, num_blades, 1); sources broadcast to
+    ``(P, num_blades, num_radial)``, P = num_nodes * num_observers * num_times, which is the
+    C-order flattening of (num_nodes, num_observers, num_times, num_blades, num_radial).
+    """
+
+    def __init__(self, t, radii, omega, v, c0, observer_position, num_blades, _arrays=None):
+        if _arrays is not None:
+            self.__dict__.update(_arrays)
+            return
+        t = np.asarray(t)
+        nn, no, nt = t.shape
+        radii = np.asarray(radii)
+        P = nn * no * nt
+        node = np.repeat(np.arange(nn), no * nt)
+        self.T = t.reshape(P, 1, 1)
+        self.R = radii[node][:, None, :]
+        self.W = np.asarray(omega)[node][:, None, None]
+        self.V = np.asarray(v)[node][:, None, None]
+        self.C = np.asarray(c0)[node][:, None, None]
+        obs = np.broadcast_to(np.asarray(observer_position)[:, :, None, :],
+                              (nn, no, nt, 3)).reshape(P, 3)
+        self.X = [obs[:, k][:, None, None] for k in range(3)]
+        self.phase = blade_phases(num_blades)[None, :, None]
+        self.node = node
+        self.num_p = P
+        self.src_shape = (nn, no, nt, num_blades, radii.shape[1])
+        self.per_p = num_blades * radii.shape[1]
+
+    def blocks(self):
+        """Slices of pressure points, each holding about CHUNK_SOURCES sources."""
+        step = max(1, CHUNK_SOURCES // self.per_p)
+        return [slice(i, min(i + step, self.num_p)) for i in range(0, self.num_p, step)]
+
+    def take(self, sl):
+        """The sources of the pressure points ``sl``."""
+        d = {k: getattr(self, k)[sl] for k in ("T", "R", "W", "V", "C", "node")}
+        d["X"] = [x[sl] for x in self.X]
+        d["phase"] = self.phase
+        return SourceSet(None, None, None, None, None, None, None, _arrays=d)
+
+    def per_element(self, a):
+        """(num_nodes, num_radial) array -> (P, 1, num_radial)."""
+        return np.asarray(a)[self.node][:, None, :]
 
 
 def local_vector(tau, t, R, W, V, X, phase, observer_motion):
@@ -129,8 +169,19 @@ def solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
     -------
     tau : array (num_nodes, num_observers, num_times, num_blades, num_radial) [s]
     """
-    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
-                                                num_blades)
+    src = SourceSet(t, radii, omega, v, c0, observer_position, num_blades)
+    tau = None
+    for sl in src.blocks():
+        block = _newton_emission_times(src.take(sl), observer_motion, max_iter)
+        if tau is None:
+            tau = np.empty((src.num_p,) + block.shape[1:], dtype=block.dtype)
+        tau[sl] = block
+    return tau.reshape(src.src_shape)
+
+
+def _newton_emission_times(src, observer_motion, max_iter):
+    """Newton iterations of :func:`solve_emission_times` on one block of sources."""
+    T, R, W, V, C, X, phase = src.T, src.R, src.W, src.V, src.C, src.X, src.phase
     shape = np.broadcast_shapes(T.shape, R.shape, phase.shape)
 
     def flat(a):
@@ -170,8 +221,7 @@ def solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
         raise InputRangeError(
             "F1A emission-time solve did not converge (max Newton step "
             f"{np.max(np.abs(dsigma)):.3g} s); check that all sources are subsonic")
-    sigma = sigma.reshape(shape)
-    return T - sigma
+    return Tf.reshape(shape) - sigma.reshape(shape)
 
 
 def emission_time_partials(tau, t, radii, omega, v, c0, observer_position, num_blades,
@@ -183,25 +233,42 @@ def emission_time_partials(tau, t, radii, omega, v, c0, observer_position, num_b
 
     Returns
     -------
-    dict of arrays shaped like ``tau``: 'radii', 'omega', 'v', 'c0', 'x0', 'y0', 'z0'.
+    dict of arrays shaped (P, num_blades, num_radial) (the C-order layout of ``tau``):
+    'radii', 'omega', 'v', 'c0', 'x0', 'y0', 'z0'.
     """
-    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
-                                                num_blades)
+    src = SourceSet(t, radii, omega, v, c0, observer_position, num_blades)
+    tau = np.asarray(tau).reshape((src.num_p,) + src.src_shape[3:])
+    out = {}
+    for sl in src.blocks():
+        block = _emission_time_partials_block(tau[sl], src.take(sl), observer_motion,
+                                              t_depends_on_omega)
+        for name, val in block.items():
+            if name not in out:
+                out[name] = np.empty(tau.shape, dtype=val.dtype)
+            out[name][sl] = val
+    return out
+
+
+def _emission_time_partials_block(tau, src, observer_motion, t_depends_on_omega):
+    T, R, W, V, C, X, phase = src.T, src.R, src.W, src.V, src.C, src.X, src.phase
     wx, wr, wp, cp, sp = local_vector(tau, T, R, W, V, X, phase, observer_motion)
     dist = np.sqrt(wx**2 + wr**2 + wp**2)
     nx, nr, npsi = wx / dist, wr / dist, wp / dist
     q = V * nx + R * W * npsi
     s = 1.0 - q / C
     sigma = T - tau
-    k = 1.0 / (C * s)  # d sigma / d theta = (d dist / d theta at fixed sigma) / (c s)
+    # g(sigma; theta) = sigma - dist/c = 0 gives d sigma/d theta = (d dist/d theta)/(c s) at
+    # fixed sigma; tau = t - sigma.
+    k = 1.0 / (C * s)
+    shape = tau.shape
     out = {}
-    out["radii"] = -(-nr * k)  # tau = t - sigma
+    out["radii"] = nr * k
     if observer_motion == "with_hub":
         ddist_dv = nx * sigma
     else:
         ddist_dv = nx * (sigma - T)
     out["v"] = -ddist_dv * k
-    out["c0"] = -(-dist / (C * C * s))
+    out["c0"] = dist / (C * C * s)
     # psi = omega (t - sigma) + phase; at fixed sigma d psi/d omega = t - sigma (+ omega dt/dW).
     ddist_dpsi = -R * npsi
     if t_depends_on_omega:
@@ -216,7 +283,7 @@ def emission_time_partials(tau, t, radii, omega, v, c0, observer_position, num_b
     out["x0"] = -nx * k
     out["y0"] = -(nr * cp - npsi * sp) * k
     out["z0"] = -(nr * sp + npsi * cp) * k
-    return out
+    return {name: np.broadcast_to(val, shape) for name, val in out.items()}
 
 
 def monopole_kernel(wx, wr, wp, R, W, V, C, partials=False):
@@ -460,13 +527,19 @@ def f1a_pressure(t, radii, dradii, section_area, Np, Tp, omega, v, c0, rho, obse
     check_subsonic(radii, omega, v, c0, where="f1a_pressure")
     tau = solve_emission_times(t, radii, omega, v, c0, observer_position, num_blades,
                                observer_motion)
-    T, R, W, V, C, X, phase = broadcast_source(t, radii, omega, v, c0, observer_position,
-                                                num_blades)
-    wx, wr, wp, _, _ = local_vector(tau, T, R, W, V, X, phase, observer_motion)
-    kt = (np.asarray(rho)[:, None] * np.asarray(section_area) * np.asarray(dradii)
-          / (4.0 * np.pi))[:, None, None, None, :]
-    p_t = np.sum(kt * monopole_kernel(wx, wr, wp, R, W, V, C), axis=(3, 4))
-    fx = (-np.asarray(Np) * np.asarray(dradii))[:, None, None, None, :]
-    ft = (np.asarray(Tp) * np.asarray(dradii))[:, None, None, None, :]
-    p_l = np.sum(dipole_kernel(wx, wr, wp, R, W, V, C, fx, ft), axis=(3, 4))
-    return p_t, p_l
+    src = SourceSet(t, radii, omega, v, c0, observer_position, num_blades)
+    tau = tau.reshape((src.num_p,) + tau.shape[3:])
+    kt = src.per_element(np.asarray(rho)[:, None] * np.asarray(section_area)
+                         * np.asarray(dradii) / (4.0 * np.pi))
+    fx = src.per_element(-np.asarray(Np) * np.asarray(dradii))
+    ft = src.per_element(np.asarray(Tp) * np.asarray(dradii))
+    p_t = np.empty(src.num_p, dtype=tau.dtype)
+    p_l = np.empty(src.num_p, dtype=tau.dtype)
+    for sl in src.blocks():
+        b = src.take(sl)
+        wx, wr, wp, _, _ = local_vector(tau[sl], b.T, b.R, b.W, b.V, b.X, b.phase,
+                                        observer_motion)
+        p_t[sl] = np.sum(kt[sl] * monopole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C), axis=(1, 2))
+        p_l[sl] = np.sum(dipole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C, fx[sl], ft[sl]),
+                         axis=(1, 2))
+    return p_t.reshape(np.shape(t)), p_l.reshape(np.shape(t))

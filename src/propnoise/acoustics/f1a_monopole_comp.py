@@ -33,32 +33,29 @@ class F1AMonopoleComp(F1ASourceSumComp):
     node_inputs = (("omega", "rad/s"), ("v", "m/s"), ("c0", "m/s"), ("rho", "kg/m**3"))
     output_name = "p_thickness"
 
-    def _weights(self, inputs):
-        return (inputs["rho"][:, None] * inputs["section_area"] * inputs["dradii"]
-                / (4.0 * np.pi))[:, None, None, None, :]
-
-    def compute(self, inputs, outputs):
+    def _check_inputs(self, inputs):
         self._check_common(inputs)
         check_bound("rho", inputs["rho"], lower=0.0, units="kg/m**3", where=self.msginfo)
         check_bound("section_area", inputs["section_area"], lower=0.0, lower_inclusive=True,
                     units="m**2", where=self.msginfo)
-        geo = self._geometry(inputs)
-        _, _, R, W, V, C = geo[:6]
-        wx, wr, wp = geo[8:11]
-        kern = monopole_kernel(wx, wr, wp, R, W, V, C)
-        outputs["p_thickness"] = np.sum(self._weights(inputs) * kern, axis=(3, 4))
 
-    def compute_partials(self, inputs, partials):
-        geo = self._geometry(inputs)
-        _, _, R, W, V, C = geo[:6]
-        wx, wr, wp = geo[8:11]
-        kern, g = monopole_kernel(wx, wr, wp, R, W, V, C, partials=True)
-        k = self._weights(inputs)
-        g_geom = tuple(k * gi for gi in g[:6])
-        rho = inputs["rho"][:, None, None, None, None]
-        area = inputs["section_area"][:, None, None, None, :]
-        dl = inputs["dradii"][:, None, None, None, :]
+    @staticmethod
+    def _weights(inputs, b):
+        return b.per_element(inputs["rho"][:, None] * inputs["section_area"]
+                             * inputs["dradii"] / (4.0 * np.pi))
+
+    def _block_value(self, inputs, b, geo):
+        wx, wr, wp = geo[:3]
+        return self._weights(inputs, b) * monopole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C)
+
+    def _block_partials(self, inputs, b, geo):
+        wx, wr, wp = geo[:3]
+        kern, g = monopole_kernel(wx, wr, wp, b.R, b.W, b.V, b.C, partials=True)
+        k = self._weights(inputs, b)
+        rho = b.W * 0.0 + inputs["rho"][b.node][:, None, None]
+        area = b.per_element(inputs["section_area"])
+        dl = b.per_element(inputs["dradii"])
         base = rho * kern / (4.0 * np.pi)
-        elem = {"dradii": base * area, "section_area": base * dl}
-        node = {"c0": k * g[6], "rho": k * kern / rho}
-        self._set_partials(partials, inputs, geo, g_geom, elem, node)
+        g_elem = {"dradii": base * area, "section_area": base * dl}
+        g_node = {"c0": k * g[6], "rho": k * kern / rho}
+        return tuple(k * gi for gi in g[:6]), g_elem, g_node

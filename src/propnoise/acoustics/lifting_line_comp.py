@@ -128,8 +128,7 @@ class LiftingLineComp(om.ExplicitComponent):
             self._emission_times(inputs, t), t, inputs["radii"],
             inputs["omega"], inputs["v"], inputs["c0"], inputs["observer_position"],
             o["num_blades"], o["observer_motion"], t_depends_on_omega=True)
-        shape = lay.src_shape
         for name in ("radii", "omega", "v", "c0"):
-            partials["emission_time", name] = np.broadcast_to(d[name], shape).ravel()
+            partials["emission_time", name] = d[name].ravel()
         partials["emission_time", "observer_position"] = np.stack(
-            [np.broadcast_to(d[k], shape) for k in ("x0", "y0", "z0")], axis=-1).ravel()
+            [d[k] for k in ("x0", "y0", "z0")], axis=-1).ravel()
