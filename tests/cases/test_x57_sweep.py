@@ -56,6 +56,7 @@ def test_case1_short_sweep_and_resume(tmp_path):
             pass
 
     data = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, stream=Stream(),
+                           reference_starts=[],
                            **FAST)
     on_disk = json.loads((out / "results.json").read_text())
     assert on_disk == json.loads(json.dumps(data))
@@ -85,15 +86,27 @@ def test_case1_short_sweep_and_resume(tmp_path):
     on_disk["points"] = on_disk["points"][:2]
     (out / "results.json").write_text(json.dumps(on_disk))
     resumed = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, resume=True,
-                              stream=False, **FAST)
+                              stream=False, reference_starts=[], **FAST)
     assert resumed["points"][:2] == on_disk["points"]  # untouched, not recomputed
     assert len(resumed["points"]) == 3
     _check_point(resumed["points"][2], ref)
 
+    # a point that its tighter neighbour beats is re-solved by the backward pass (here faked by
+    # lowering the recorded efficiency of point 2 below point 3's)
+    spoiled = json.loads((out / "results.json").read_text())
+    spoiled["points"][1]["efficiency"] = spoiled["points"][2]["efficiency"] - 0.01
+    (out / "results.json").write_text(json.dumps(spoiled))
+    repaired = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, resume=True,
+                               stream=False, reference_starts=[], **FAST)
+    assert "re-solved from point 3" in repaired["points"][1]["message"]
+    _check_point(repaired["points"][1], ref)
+    assert repaired["points"][1]["efficiency"] >= repaired["points"][2]["efficiency"]
+    assert (out / "point_01_repair.sqlite").exists()
+
 
 def test_case2_short_sweep_sits_on_the_diameter_bound(tmp_path):
     data = sweep.run_sweep(2, points=2, final_delta=-1.0, output_dir=tmp_path, stream=False,
-                           **FAST)
+                           reference_starts=[], **FAST)
     first, second = data["points"]
     for p in data["points"]:
         _check_point(p, data["oaspl_ref_db"])
@@ -106,7 +119,7 @@ def test_case2_short_sweep_sits_on_the_diameter_bound(tmp_path):
 
 def test_failed_points_are_recorded_and_the_sweep_goes_on(tmp_path):
     data = sweep.run_sweep(1, points=3, final_delta=-0.5, output_dir=tmp_path, stream=False,
-                           maxiter=2, **FAST)
+                           maxiter=2, reference_starts=[], **FAST)
     assert len(data["points"]) == 3
     on_disk = json.loads((tmp_path / "results.json").read_text())
     for p in on_disk["points"]:

@@ -2,7 +2,9 @@
 
 The first point is the unconstrained optimum; its OASPL becomes ``oaspl_ref_db``. Every later
 point constrains ``OASPL - oaspl_ref_db`` to its target (equality) and is warm-started from the
-last successful point. After every point ``DIR/results.json`` is rewritten atomically (temporary
+last successful point; the unconstrained point is solved from a few starting blades (the
+paper's first) and the best kept, and a backward pass re-solves any point that a tighter
+neighbour beats (the problem is multimodal with the MH117 polars). After every point ``DIR/results.json`` is rewritten atomically (temporary
 file + ``os.replace``), so a killed sweep loses at most the point in progress and ``--resume``
 continues after the last finished point. Each optimization's history goes to
 ``DIR/point_NN.sqlite`` (OpenMDAO ``SqliteRecorder``). A point whose optimizer fails, or raises,
@@ -191,6 +193,15 @@ def run_point(case, target, oaspl_ref, design, *, optimizer, diameter_max, recor
     return rec
 
 
+def _better(a, b):
+    """Is results entry ``a`` preferable to ``b`` (success first, then efficiency)?"""
+    if a["success"] != b["success"]:
+        return a["success"]
+    ea = a["efficiency"] if a["efficiency"] is not None else -np.inf
+    eb = b["efficiency"] if b["efficiency"] is not None else -np.inf
+    return ea > eb
+
+
 def design_from_record(rec):
     """Warm-start design dict from a results entry (None if the entry has no design)."""
     if rec.get("chord_m") is None or rec.get("theta_rad") is None:
@@ -251,7 +262,8 @@ def _load_for_resume(out_dir, case, targets, settings):
 
 
 def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimizer="SLSQP",
-              diameter_max=x57.DIAMETER_MAX_M, resume=False, stream=None, **problem_kwargs):
+              diameter_max=x57.DIAMETER_MAX_M, resume=False, stream=None, reference_starts=None,
+              repair=True, **problem_kwargs):
     """Run (or resume) a Pareto sweep and return the results dictionary.
 
     Parameters
@@ -271,7 +283,12 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     resume : bool
         Continue after the last finished point of an existing results.json.
     stream : file-like or None
-        Where progress goes (default sys.stdout); None output with ``stream=False``.
+        Where progress goes (default sys.stdout); no output with ``stream=False``.
+    reference_starts : list of dict or None
+        Starting designs for the unconstrained point (best successful one kept); None uses
+        :func:`propnoise.cases.x57.reference_starts`; ``[]`` or one design: a single start.
+    repair : bool
+        Run the backward repair pass (see the module docstring).
     **problem_kwargs
         Passed to :func:`propnoise.cases.x57.make_problem` (airfoil, maxiter, num_times, ...).
     """
@@ -285,6 +302,9 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     out_dir = Path(default_output_dir(case, diameter_max) if output_dir is None else output_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     stream = sys.stdout if stream is None else stream
+    if reference_starts is None:
+        reference_starts = x57.reference_starts(problem_kwargs.get("num_radial", x57.NUM_RADIAL))
+    reference_starts = list(reference_starts) or None
 
     def say(text):
         if stream:
@@ -308,16 +328,39 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             break
     start = time.perf_counter()
     first_new = len(data["points"])
-    for k in range(first_new, len(targets)):
+    total = len(targets)
+
+    def solve(k, design, starts=None, tag=""):
         oaspl_ref = data["oaspl_ref_db"] if k > 0 else None
         if k > 0 and oaspl_ref is None:
-            rec = _failed_record(targets[k], 0, 0.0, "no reference OASPL: the unconstrained "
-                                 "point did not produce one", design)
-        else:
-            rec = run_point(case, targets[k], oaspl_ref, design, optimizer=optimizer,
+            return _failed_record(targets[k], 0, 0.0, "no reference OASPL: the unconstrained "
+                                  "point did not produce one", design)
+        designs = [design] if starts is None else starts
+        best, spent_iters, spent_s = None, 0, 0.0
+        for j, d in enumerate(designs):
+            suffix = tag + ("" if j == 0 else f"_start{j}")
+            rec = run_point(case, targets[k], oaspl_ref, d, optimizer=optimizer,
                             diameter_max=diameter_max,
-                            recorder_path=str(out_dir / f"point_{k:02d}.sqlite"),
+                            recorder_path=str(out_dir / f"point_{k:02d}{suffix}.sqlite"),
                             problem_kwargs=problem_kwargs)
+            spent_iters += rec["iterations"]
+            spent_s += rec["wall_s"]
+            if best is None or _better(rec, best):
+                best = rec
+        if len(designs) > 1:
+            best = dict(best)
+            best["message"] += (f" (best of {len(designs)} starting designs; iterations and "
+                                "time are the total over all of them)")
+        best["iterations"], best["wall_s"] = spent_iters, spent_s
+        return best
+
+    # Forward pass: the unconstrained optimum, then each target warm-started from the last
+    # successful point.
+    for k in range(first_new, total):
+        starts = None
+        if k == 0:
+            starts = reference_starts if reference_starts is not None else None
+        rec = solve(k, design, starts)
         if k == 0 and rec["oaspl_db"] is not None:
             data["oaspl_ref_db"] = rec["oaspl_db"]
             if not rec["success"]:
@@ -327,8 +370,34 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         write_json_atomic(out_dir / RESULTS_FILE, data)
         if rec["success"]:
             design = design_from_record(rec)
-        say(format_point(k, len(targets), rec))
-        say(progress_bar(k + 1, len(targets), time.perf_counter() - start))
+        say(format_point(k, total, rec))
+        say(progress_bar(k + 1, total, time.perf_counter() - start))
+
+    # Backward repair: a tighter target's optimum is feasible for a looser one (the OASPL
+    # constraint is active), so the front must not rise as the target tightens. Where it does,
+    # or where a point failed, the looser point is re-solved from its tighter neighbour's design
+    # and the better result kept. This only matters with a multimodal airfoil model.
+    if repair:
+        points = data["points"]
+        for k in range(len(points) - 2, 0, -1):
+            nxt, cur = points[k + 1], points[k]
+            if not nxt["success"]:
+                continue
+            if cur["success"] and cur["efficiency"] >= nxt["efficiency"] - 1e-7:
+                continue
+            rec = solve(k, design_from_record(nxt), tag="_repair")
+            rec["iterations"] += cur["iterations"]
+            rec["wall_s"] += cur["wall_s"]
+            if _better(rec, cur):
+                rec["message"] += f" (re-solved from point {k + 2}'s design)"
+                points[k] = rec
+                write_json_atomic(out_dir / RESULTS_FILE, data)
+                say("repaired " + format_point(k, total, rec))
+        ref_eff = points[0]["efficiency"] if points and points[0]["success"] else None
+        best_other = max((p["efficiency"] for p in points[1:] if p["success"]), default=None)
+        if ref_eff is not None and best_other is not None and best_other > ref_eff + 1e-7:
+            say(f"warning: a constrained point ({best_other:.5f}) beats the unconstrained "
+                f"optimum ({ref_eff:.5f}); the reference is a local optimum")
     return data
 
 

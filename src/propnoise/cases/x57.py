@@ -88,6 +88,24 @@ def initial_design(num_radial=NUM_RADIAL):
     }
 
 
+#: Extra starting blades (chord m, twist at hub and tip, deg) tried for the unconstrained
+#: optimum after the paper's own. With the MH117 polars (XFOIL, whose drag is not monotonic in
+#: Reynolds number because of laminar separation bubbles) the problem has several local optima;
+#: the paper's start alone lands 0.1% (case 1) to 1% (case 2) below the best of these.
+EXTRA_REFERENCE_STARTS = ((0.05, 65.0, 25.0), (0.05, 70.0, 20.0), (0.08, 70.0, 20.0))
+
+
+def reference_starts(num_radial=NUM_RADIAL):
+    """Starting designs for the unconstrained optimum: the paper's, then EXTRA_REFERENCE_STARTS."""
+    starts = [initial_design(num_radial)]
+    for chord, hub, tip in EXTRA_REFERENCE_STARTS:
+        d = initial_design(num_radial)
+        d["chord"] = np.full(num_radial, chord)
+        d["theta"] = np.deg2rad(np.linspace(hub, tip, num_radial))
+        starts.append(d)
+    return starts
+
+
 def omega_upper_bound(diameter_max, c0=None):
     """Largest rotation rate allowed: tip helical Mach TIP_MACH_HARD_LIMIT at ``diameter_max``."""
     if c0 is None:
