@@ -1,0 +1,204 @@
+"""The MH117 table airfoil: accuracy against its XFOIL data, derivatives, smoothness, inputs."""
+
+import numpy as np
+import pytest
+
+from propnoise.airfoils import Airfoil, load_airfoil
+from propnoise.airfoils.viterna import viterna_extension
+from propnoise.errors import InputRangeError
+
+OUTPUTS = ("cl", "cd")
+INPUTS = ("alpha", "Re", "Mach")
+
+
+def _spread(n=400, seed=1):
+    """Angles over the whole circle (denser in the operating range), Re over and beyond the
+    table, Mach 0..0.8."""
+    rng = np.random.default_rng(seed)
+    alpha = np.concatenate([rng.uniform(-0.3, 0.45, n // 2), rng.uniform(-np.pi, np.pi, n // 2)])
+    re_number = 10 ** rng.uniform(5.05, 6.45, n)
+    mach = rng.uniform(0.0, 0.8, n)
+    return alpha, re_number, mach
+
+
+def test_implements_the_protocol(mh117):
+    assert isinstance(mh117, Airfoil)
+    assert mh117.name == "mh117"
+    r = mh117.evaluate(np.zeros((3, 4)), 1e6 * np.ones((3, 4)), 0.3)
+    for name in ("cl", "cd", "dcl_dalpha", "dcd_dalpha", "dcl_dRe", "dcd_dRe", "dcl_dMach",
+                 "dcd_dMach"):
+        assert getattr(r, name).shape == (3, 4)
+    scalar = mh117.evaluate(0.05, 1e6, 0.3)
+    assert np.ndim(scalar.cl) == 0
+
+
+def test_derivatives_match_finite_differences(mh117):
+    alpha, re_number, mach = _spread()
+    base = mh117.evaluate(alpha, re_number, mach)
+    steps = {"alpha": 1e-6, "Re": 1e-6 * re_number, "Mach": 1e-6}
+    for k, name in enumerate(INPUTS):
+        args_p = [alpha, re_number, mach]
+        args_m = [alpha, re_number, mach]
+        args_p[k] = args_p[k] + steps[name]
+        args_m[k] = args_m[k] - steps[name]
+        rp, rm = mh117.evaluate(*args_p), mh117.evaluate(*args_m)
+        for out in OUTPUTS:
+            fd = (getattr(rp, out) - getattr(rm, out)) / (2 * steps[name])
+            analytic = getattr(base, f"d{out}_d{name}")
+            scale = np.abs(getattr(base, out)) / {"alpha": 1.0, "Re": re_number, "Mach": 1.0}[name]
+            err = np.abs(analytic - fd)
+            bad = err > 1e-5 * np.abs(fd) + 1e-6 * scale + 1e-12
+            assert not bad.any(), (f"d{out}/d{name}: {bad.sum()} mismatches, worst at "
+                                   f"alpha={alpha[np.argmax(err)]}: {analytic[np.argmax(err)]}"
+                                   f" vs fd {fd[np.argmax(err)]}")
+
+
+def test_complex_step_gives_the_analytic_derivatives(mh117):
+    alpha, re_number, mach = _spread(200, seed=2)
+    re_number = np.clip(re_number, 1.01e5, 2.99e6)   # inside the table: nonzero Re slopes
+    base = mh117.evaluate(alpha, re_number, mach)
+    h = 1e-40
+    for k, name in enumerate(INPUTS):
+        args = [alpha.astype(complex), re_number.astype(complex), mach.astype(complex)]
+        step = h * (re_number if name == "Re" else 1.0)
+        args[k] = args[k] + 1j * step
+        r = mh117.evaluate(*args)
+        for out in OUTPUTS:
+            np.testing.assert_allclose(getattr(r, out).imag / step,
+                                       getattr(base, f"d{out}_d{name}"), rtol=1e-12,
+                                       atol=1e-14, err_msg=f"cs d{out}/d{name}")
+            np.testing.assert_allclose(getattr(r, out).real, getattr(base, out), rtol=1e-14)
+
+
+def test_reproduces_the_xfoil_points(mh117_incompressible):
+    """Stated accuracy of the fit over the converged XFOIL points, below the cl-max angle:
+    |dcl| <= 0.02 at every Re; cd within 4 % for Re >= 2e5 and 6 % at Re = 1e5 (where XFOIL's
+    laminar-bubble jumps are largest). Beyond cl max, for Re >= 5e5: |dcl| <= 0.02, cd 4 %."""
+    foil = mh117_incompressible
+    for re_number, a, cl, cd in zip(foil.table.reynolds, foil.table.alpha, foil.table.cl,
+                                    foil.table.cd):
+        r = foil.evaluate(a, re_number, 0.0)
+        pre = slice(0, int(np.argmax(cl)) + 1)
+        cd_tol = 0.06 if re_number < 2e5 else 0.04
+        np.testing.assert_allclose(r.cl[pre], cl[pre], atol=0.02, err_msg=f"cl Re {re_number}")
+        np.testing.assert_allclose(r.cd[pre], cd[pre], rtol=cd_tol, err_msg=f"cd Re {re_number}")
+        if re_number >= 5e5:
+            np.testing.assert_allclose(r.cl, cl, atol=0.02)
+            np.testing.assert_allclose(r.cd, cd, rtol=0.04)
+
+
+def test_published_facts_survive_the_fit(mh117_incompressible):
+    a = np.radians([0.0, 4.0, 8.0])
+    r = mh117_incompressible.evaluate(a, 1.5e6, 0.0)
+    np.testing.assert_allclose(r.cl, [0.33, 0.77, 1.16], atol=0.015)
+    fine = np.radians(np.linspace(10.0, 18.0, 801))
+    rf = mh117_incompressible.evaluate(fine, 1.5e6, 0.0)
+    assert rf.cl.max() == pytest.approx(1.5, abs=0.02)
+    assert np.degrees(fine[np.argmax(rf.cl)]) == pytest.approx(14.5, abs=0.75)
+    slope = mh117_incompressible.evaluate(np.radians(2.0), 1.5e6, 0.0).dcl_dalpha
+    assert slope == pytest.approx(6.3, abs=0.4)
+
+
+def test_viterna_junction_is_smooth(mh117_incompressible):
+    """Where the extension meets the data (first/last converged XFOIL angle), the model is
+    continuous in value and slope and follows both the data and the Viterna curve."""
+    foil = mh117_incompressible
+    eps = 1e-9
+    for re_number, a, cl, cd in zip(foil.table.reynolds, foil.table.alpha, foil.table.cl,
+                                    foil.table.cd):
+        for end in (0, -1):
+            a_j = a[end]
+            left = foil.evaluate(a_j - eps, re_number, 0.0)
+            right = foil.evaluate(a_j + eps, re_number, 0.0)
+            for out in OUTPUTS:
+                assert getattr(left, out) == pytest.approx(getattr(right, out), rel=1e-6)
+                assert getattr(left, f"d{out}_dalpha") == pytest.approx(
+                    getattr(right, f"d{out}_dalpha"), rel=1e-5, abs=1e-6)
+            # 3 deg into the extension the model follows Viterna-Janetzke
+            sign = 1.0 if end == -1 else -1.0
+            a_ext = a_j + sign * np.radians(3.0)
+            v = viterna_extension(a_ext, a_j, cl[end], cd[end], foil.cd_max)
+            r = foil.evaluate(a_ext, re_number, 0.0)
+            assert r.cl == pytest.approx(v.cl, abs=0.02)
+            assert r.cd == pytest.approx(v.cd, rel=0.03)
+
+
+def test_c1_across_grid_cells(mh117):
+    """Value and first derivatives agree on both sides of the Hermite grid's cell edges."""
+    g = mh117._grid
+    rng = np.random.default_rng(3)
+    edge_a = g.alpha0 + g.alpha_step * rng.integers(1, g.num_alpha - 1, 50)
+    edge_y = g.y0 + g.y_step * rng.integers(1, g.num_y - 1, 50)
+    mid_a, mid_y = edge_a + 0.3 * g.alpha_step, edge_y + 0.3 * g.y_step
+    d = 1e-10
+    crossings = (((edge_a + d, 10**mid_y), (edge_a - d, 10**mid_y)),
+                 ((mid_a, 10 ** (edge_y + d)), (mid_a, 10 ** (edge_y - d))))
+    for (a_p, re_p), (a_m, re_m) in crossings:
+        rp, rm = mh117.evaluate(a_p, re_p, 0.3), mh117.evaluate(a_m, re_m, 0.3)
+        for name in ("cl", "cd", "dcl_dalpha", "dcd_dalpha", "dcl_dRe", "dcd_dRe"):
+            vp, vm = getattr(rp, name), getattr(rm, name)
+            np.testing.assert_allclose(vp, vm, rtol=1e-6, atol=1e-7 * np.abs(vp).max(),
+                                       err_msg=name)
+
+
+def test_full_circle_and_wrapping(mh117):
+    a = np.linspace(-np.pi, np.pi, 721)[:-1]
+    r = mh117.evaluate(a, 1e6, 0.0)
+    assert np.all(np.isfinite(r.cl)) and np.all(r.cd > 0)
+    r90 = mh117.evaluate(np.radians([90.0, -90.0]), 1e6, 0.0)
+    np.testing.assert_allclose(r90.cd, mh117.cd_max, rtol=0.02)
+    np.testing.assert_allclose(r90.cl, 0.0, atol=0.02)
+    shifted = mh117.evaluate(a + 2 * np.pi, 1e6, 0.0)
+    np.testing.assert_allclose(shifted.cl, r.cl, atol=1e-12)
+    np.testing.assert_allclose(shifted.dcd_dalpha, r.dcd_dalpha, atol=1e-9)
+    np.testing.assert_allclose(mh117.evaluate(a - 4 * np.pi, 1e6, 0.0).cd, r.cd, rtol=1e-12)
+
+
+def test_reynolds_outside_the_table_is_held_constant(mh117):
+    a = np.radians(np.linspace(-8, 16, 9))
+    lo, hi = mh117.reynolds_range
+    at_lo, at_hi = mh117.evaluate(a, lo, 0.2), mh117.evaluate(a, hi, 0.2)
+    below, above = mh117.evaluate(a, 0.3 * lo, 0.2), mh117.evaluate(a, 5 * hi, 0.2)
+    np.testing.assert_allclose(below.cl, at_lo.cl, rtol=1e-12)
+    np.testing.assert_allclose(above.cd, at_hi.cd, rtol=1e-12)
+    for r in (below, above):
+        assert np.all(r.dcl_dRe == 0.0) and np.all(r.dcd_dRe == 0.0)
+
+
+def test_prandtl_glauert(mh117, mh117_incompressible):
+    a, re_number, mach = np.radians(np.array([-4.0, 2.0, 6.0])), 1.2e6, np.array([0.3, 0.5, 0.7])
+    comp = mh117.evaluate(a, re_number, mach)
+    inc = mh117_incompressible.evaluate(a, re_number, mach)
+    beta = np.sqrt(1 - mach**2)
+    np.testing.assert_allclose(comp.cl, inc.cl / beta, rtol=1e-13)
+    np.testing.assert_allclose(comp.dcl_dalpha, inc.dcl_dalpha / beta, rtol=1e-13)
+    np.testing.assert_allclose(comp.dcl_dMach, inc.cl * mach / beta**3, rtol=1e-13)
+    np.testing.assert_allclose(comp.cd, inc.cd, rtol=1e-14)
+    assert np.all(inc.dcl_dMach == 0.0) and np.all(comp.dcd_dMach == 0.0)
+
+
+@pytest.mark.parametrize("alpha, re_number, mach, match", [
+    (np.nan, 1e6, 0.3, "alpha"), (np.inf, 1e6, 0.3, "alpha"), (0.1, 0.0, 0.3, "Re"),
+    (0.1, -1e6, 0.3, "Re"), (0.1, np.nan, 0.3, "Re"), (0.1, 1e6, 1.0, "Mach"),
+    (0.1, 1e6, 1.3, "Mach"), (0.1, 1e6, -0.1, "Mach"), (0.1, 1e6, np.nan, "Mach")])
+def test_bad_inputs_raise(mh117, alpha, re_number, mach, match):
+    with pytest.raises(InputRangeError, match=match):
+        mh117.evaluate(np.array([0.0, alpha]), re_number, mach)
+    with pytest.raises(ValueError, match=match):
+        mh117.evaluate(alpha, re_number, mach)
+
+
+def test_cd_max_option(airfoil_cache, mh117):
+    with pytest.raises(ValueError, match="at most one"):
+        load_airfoil("mh117", cd_max=1.2, aspect_ratio=8.0, cache_dir=airfoil_cache)
+    assert mh117.cd_max == pytest.approx(1.29)            # default aspect ratio 10
+    with pytest.raises(ValueError, match="cd_max"):
+        load_airfoil("mh117", cd_max=-1.0, cache_dir=airfoil_cache)
+
+
+def test_load_by_path(mh117, airfoil_cache):
+    by_path = load_airfoil(mh117.table.path, cache_dir=airfoil_cache)
+    by_dat = load_airfoil(str(mh117.coordinates_path), cache_dir=airfoil_cache)
+    assert by_path.cache_info["from_cache"] and by_dat.cache_info["from_cache"]
+    a = np.radians(np.linspace(-5, 15, 7))
+    np.testing.assert_array_equal(by_dat.evaluate(a, 8e5, 0.4).cl, mh117.evaluate(a, 8e5, 0.4).cl)
