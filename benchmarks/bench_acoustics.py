@@ -4,13 +4,18 @@ Run:  python benchmarks/bench_acoustics.py [--quick]
 
 Reports, for the X-57-like case (3 blades x 15 elements, 1 observer, 64 times) and a sweep of
 1-64 observers x 32-1024 observer times:
-- wall time of one run_model and of one compute_totals of ``oaspl`` with respect to chord, Np,
-  Tp, radii, omega and v (best of several repeats),
+- wall time of one run_model and of one compute_totals of ``oaspl`` (every observer) with
+  respect to chord, Np, Tp, radii, omega and v (62 scalars; best of several repeats),
 - that time per source point (observers x times x blades x elements), which stays flat if the
   cost is linear,
 - the number of stored partial-derivative entries of the F1A components and the peak memory
   (tracemalloc) of one run + totals, per source point: flat means memory linear in the
   problem, i.e. sparse Jacobians only (a dense Jacobian would grow with its square).
+
+run_model and the linearization are linear in observers x times x blades x elements. The
+totals take one linear solve per oaspl entry in reverse mode (one per observer) or one per
+design variable in forward mode, each linear in the problem size; this script uses whichever
+needs fewer solves, so at fixed design variables the totals stay linear too.
 """
 
 import argparse
@@ -25,18 +30,18 @@ from propnoise.acoustics import F1AGroup
 WRT = ["chord", "Np", "Tp", "radii", "omega", "v"]
 
 
+def derivative_mode(num_observers, num_radial=15):
+    """Fewer linear solves: one per oaspl entry (rev) or one per design variable (fwd)."""
+    return "rev" if num_observers <= 4 * num_radial + 2 else "fwd"
+
+
 def make_problem(num_observers, num_times, num_blades=3, num_radial=15):
     prob = om.Problem(reports=False)
     prob.model.add_subsystem(
         "f1a", F1AGroup(num_radial=num_radial, num_blades=num_blades,
                         num_observers=num_observers, num_times=num_times,
                         area_coefficient=0.08), promotes=["*"])
-    prob.model.add_design_var("chord")
-    for name in WRT:
-        if name != "chord":
-            prob.model.add_design_var(name)
-    prob.model.add_objective("oaspl", index=0)
-    prob.setup(mode="rev")
+    prob.setup(mode=derivative_mode(num_observers, num_radial))
     # X-57 cruise-like rotor (paper Table 1): R = 0.75 m, hub 0.15 m, 236 rad/s, 77.2 m/s
     edges = np.linspace(0.15, 0.75, num_radial + 1)
     prob.set_val("radii", 0.5 * (edges[1:] + edges[:-1])[None, :])
@@ -109,16 +114,17 @@ def main():
 
     observers = (1, 4, 16) if args.quick else (1, 4, 16, 64)
     times = (32, 128, 512) if args.quick else (32, 128, 512, 1024)
-    print("\nobs  times  sources    run+totals [ms]  per source [ns]  F1A partials/source  "
-          "harmonics partials/source  peak MiB  peak B/source")
+    print("\nobs  times  sources  mode  run [ms]  totals [ms]  run+totals per source [ns]  "
+          "F1A partials/source  harmonics partials/source  peak MiB  peak B/source")
     for no in observers:
         for nt in times:
             n_src = no * nt * 3 * 15
-            repeats = max(2, min(50, int(2e6 / n_src)))
-            _, _, both, nnz, nnz_h, peak = time_case(no, nt, repeats)
-            print(f"{no:3d}  {nt:5d}  {n_src:8d}  {both * 1e3:14.2f}  {both / n_src * 1e9:15.1f}"
-                  f"  {nnz / n_src:19.2f}  {nnz_h / n_src:25.2f}  {peak / 2**20:8.1f}"
-                  f"  {peak / n_src:13.0f}", flush=True)
+            repeats = max(1, min(50, int(2e6 / n_src)))
+            run, tot, both, nnz, nnz_h, peak = time_case(no, nt, repeats)
+            print(f"{no:3d}  {nt:5d}  {n_src:7d}  {derivative_mode(no):>4s}  {run * 1e3:8.2f}"
+                  f"  {tot * 1e3:11.2f}  {both / n_src * 1e9:26.1f}  {nnz / n_src:19.2f}"
+                  f"  {nnz_h / n_src:25.2f}  {peak / 2**20:8.1f}  {peak / n_src:13.0f}",
+                  flush=True)
 
 
 if __name__ == "__main__":
