@@ -128,25 +128,27 @@ class HermiteGrid:
         coef_du[..., :, :3] = coef[..., :, 1:] * k
         coef_dt = np.zeros_like(coef)
         coef_dt[..., :3, :] = coef[..., 1:, :] * k[:, None]
-        kinds = np.concatenate([coef, coef_du, coef_dt], axis=0)   # (3*n_out, cells.., 4, 4)
-        # One row per cell, laid out (u power, t power, kind) so that one gather fetches
-        # everything a point needs and both Horner passes work on contiguous 2-D slices
-        # (measured about 2.5x faster than broadcasting over (n, kind, 4) blocks).
+        # Derivative kinds carry the 1/step factors, so they come out per rad and per decade.
+        kinds = np.concatenate([coef, coef_du / self.y_step, coef_dt / self.alpha_step], axis=0)
+        # One row per cell, laid out (u power, t power, kind): a single gather fetches all a
+        # point needs; transposed to put the points innermost, both Horner passes below are
+        # long, unbroadcast loops (measured faster than any (n, kind, 4)-shaped variant).
         self.num_out = n_out
         self.num_kinds = 3 * n_out
         self.coef = np.ascontiguousarray(
-            kinds.transpose(1, 2, 4, 3, 0).reshape((na - 1) * (ny - 1), 4, 4 * 3 * n_out))
+            kinds.transpose(1, 2, 4, 3, 0).reshape((na - 1) * (ny - 1), 16 * 3 * n_out))
 
-    def evaluate(self, alpha, y, y_inside):
+    def evaluate_rows(self, alpha, y):
         """Values and derivatives at flat arrays ``alpha`` (rad) and ``y`` (log10 Re).
 
-        ``alpha`` must lie in [-pi, pi] and ``y`` in the grid's range (callers wrap and clamp);
-        ``y_inside`` (bool) marks the points where ``y`` was not clamped, elsewhere the y
-        derivative is returned as zero. Complex inputs are fine (cells from the real parts).
+        ``alpha`` must lie in [-pi, pi] and ``y`` in the grid's range (callers wrap and clamp).
+        Complex inputs are fine: cells come from the real parts, the polynomials are evaluated
+        with the complex local coordinates.
 
         Returns
         -------
-        val, dval_dalpha, dval_dy : ndarray, (n, 2)
+        ndarray, (3 * num_out, n)
+            Rows: the outputs, their d/dy (per unit log10 Re), their d/dalpha (per rad).
         """
         s = (alpha - self.alpha0) * (1.0 / self.alpha_step)
         v = (y - self.y0) * (1.0 / self.y_step)
@@ -154,27 +156,31 @@ class HermiteGrid:
         j = np.floor(np.real(v)).astype(np.intp)
         np.minimum(np.maximum(i, 0, out=i), self.num_alpha - 2, out=i)
         np.minimum(np.maximum(j, 0, out=j), self.num_y - 2, out=j)
-        t = (s - i)[:, None]
-        u = (v - j)[:, None]
-        C = self.coef.take(i * (self.num_y - 1) + j, axis=0)    # (n, 4_u, 4_t * kinds)
-        P = C[:, 3] * u
-        P += C[:, 2]
-        P *= u
-        P += C[:, 1]
-        P *= u
-        P += C[:, 0]                                             # (n, 4_t * kinds)
+        t = s - i
+        u = v - j
         k = self.num_kinds
-        R = P[:, 3 * k:] * t
-        R += P[:, 2 * k:3 * k]
+        m = 4 * k
+        C = self.coef.take(i * (self.num_y - 1) + j, axis=0).T    # (16 * kinds, n) view
+        P = C[3 * m:] * u
+        P += C[2 * m:3 * m]
+        P *= u
+        P += C[m:2 * m]
+        P *= u
+        P += C[:m]                                                # (4_t * kinds, n)
+        R = P[3 * k:] * t
+        R += P[2 * k:3 * k]
         R *= t
-        R += P[:, k:2 * k]
+        R += P[k:2 * k]
         R *= t
-        R += P[:, :k]                                            # (n, kinds)
+        R += P[:k]
+        return R
+
+    def evaluate(self, alpha, y, y_inside):
+        """Like :meth:`evaluate_rows`, returned as ``val, dval_dalpha, dval_dy``, each (n, 2);
+        the y derivative is zeroed where ``y_inside`` is False."""
+        R = self.evaluate_rows(alpha, y)
         n_out = self.num_out
-        val = R[:, :n_out]
-        dval_dy = R[:, n_out:2 * n_out] * (y_inside[:, None] * (1.0 / self.y_step))
-        dval_da = R[:, 2 * n_out:] * (1.0 / self.alpha_step)
-        return val, dval_da, dval_dy
+        return (R[:n_out].T, R[2 * n_out:].T, (R[n_out:2 * n_out] * y_inside).T)
 
 
 def fit_grid(table, cd_max, settings):

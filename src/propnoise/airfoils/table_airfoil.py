@@ -190,17 +190,19 @@ class TableAirfoil:
         y = np.log10(re_flat)
         yr = np.real(y)
         inside = (yr > g.y0) & (yr < g.y_max)
-        if not np.all(inside):
+        all_inside = inside.all()
+        if not all_inside:
             y = np.where(yr <= g.y0, g.y0, np.where(yr >= g.y_max, g.y_max, y))
-        val, dval_da, dval_dy = g.evaluate(a, y, inside)
+        R = g.evaluate_rows(a, y)
+        cl, log_cd, dcl_dy, dlogcd_dy, dcl_da, dlogcd_da = R
 
-        cl = val[:, 0]
-        cd = np.exp(val[:, 1])
-        dy_dre = 1.0 / (re_flat * _LN10)
-        dcl_da = dval_da[:, 0]
-        dcl_dre = dval_dy[:, 0] * dy_dre
-        dcd_da = cd * dval_da[:, 1]
-        dcd_dre = cd * dval_dy[:, 1] * dy_dre
+        cd = np.exp(log_cd)
+        dy_dre = (1.0 / _LN10) / re_flat
+        if not all_inside:
+            dy_dre = dy_dre * inside            # held constant beyond the table's Re range
+        dcl_dre = dcl_dy * dy_dre
+        dcd_dre = cd * dlogcd_dy * dy_dre
+        dcd_da = cd * dlogcd_da
         if self.compressibility:
             inv_beta = 1.0 / np.sqrt(1.0 - m * m)
             dcl_dm = cl * m * inv_beta**3
@@ -209,7 +211,7 @@ class TableAirfoil:
             dcl_dre = dcl_dre * inv_beta
         else:
             dcl_dm = np.zeros_like(cl * m)
-        dcd_dm = np.zeros_like(cd * m)
+        dcd_dm = np.zeros_like(dcl_dm)
         return AirfoilCoefficients(
             cl=cl.reshape(shape), cd=cd.reshape(shape),
             dcl_dalpha=dcl_da.reshape(shape), dcd_dalpha=dcd_da.reshape(shape),
