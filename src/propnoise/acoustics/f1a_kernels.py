@@ -3,8 +3,9 @@
 Physics (paper eqs. 3-9; Lopes, "Compact Assumption Applied to Monopole Term of Farassat's
 Formulations", J. Aircraft 54(5), 2017; Farassat, NASA TM-2007-214853): each lifting-line
 element is a compact source with constant cross-sectional area ``Lambda`` and constant load
-``F`` (force on the fluid) in the blade frame. With dots the derivative with respect to the
-emission (source) time at a fixed field point and ``R(n, m) = r**-n (1 - M_r)**-m``::
+``F`` (force on the fluid) in the blade frame. With primes (the paper's dots) the derivative
+with respect to the emission (source) time at a fixed field point, ``r`` the source-observer
+distance, ``rhat`` its unit vector and ``R(n, m) = r**-n (1 - M_r)**-m``::
 
     4 pi p_T / rho0 = sum Lambda dl [R(0,2) R''(1,1) + R(0,1) R'(0,1) R'(1,1)]_ret        (3-4)
     4 pi c0 p_L     = sum dl [F'_i R(0,1) B_1i + F_i (R(0,1) B'_1i + c0 R(2,1) rhat_i)]_ret (6-9)
@@ -26,7 +27,8 @@ The emission time of each (observer time, element) solves ``t - tau - |x_o - y(t
 by Newton's method (unique root for subsonic sources) to machine precision; its derivatives
 follow from the implicit-function theorem (the root's derivative is ``dg/dtheta / (1 - M_r)``).
 
-Array layout of source points: (num_nodes, num_observers, num_times, num_blades, num_radial).
+Array layout of source points: (num_nodes, num_observers, num_times, num_blades, num_radial),
+processed as (P, num_blades, num_radial) blocks with P pressure points (see :class:`SourceSet`).
 """
 
 import numpy as np
