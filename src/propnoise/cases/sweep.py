@@ -4,7 +4,8 @@ The first point is the unconstrained optimum; its OASPL becomes ``oaspl_ref_db``
 point constrains ``OASPL - oaspl_ref_db`` to its target (equality) and is warm-started from the
 last successful point; the unconstrained point is solved from a few starting blades (the
 paper's first) and the best kept, and a backward pass re-solves any point that a tighter
-neighbour beats (the problem is multimodal with the MH117 polars). After every point ``DIR/results.json`` is rewritten atomically (temporary
+neighbour beats (the problem is multimodal with the MH117 polars); a point whose warm start
+fails is retried from those cold starting blades. After every point ``DIR/results.json`` is rewritten atomically (temporary
 file + ``os.replace``), so a killed sweep loses at most the point in progress and ``--resume``
 continues after the last finished point. Each optimization's history goes to
 ``DIR/point_NN.sqlite`` (OpenMDAO ``SqliteRecorder``). A point whose optimizer fails, or raises,
@@ -361,6 +362,16 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         if k == 0:
             starts = reference_starts if reference_starts is not None else None
         rec = solve(k, design, starts)
+        if k > 0 and not rec["success"] and reference_starts and data["oaspl_ref_db"] is not None:
+            # the continuation failed: try the cold starting blades and keep the best
+            cold = solve(k, None, reference_starts, tag="_cold")
+            cold["iterations"] += rec["iterations"]
+            cold["wall_s"] += rec["wall_s"]
+            if _better(cold, rec):
+                cold["message"] += " (warm start failed; solved from the cold starting blades)"
+                rec = cold
+            else:
+                rec["iterations"], rec["wall_s"] = cold["iterations"], cold["wall_s"]
         if k == 0 and rec["oaspl_db"] is not None:
             data["oaspl_ref_db"] = rec["oaspl_db"]
             if not rec["success"]:

@@ -242,7 +242,10 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
     if recorder_path is not None:
         rec = HistoryRecorder(str(recorder_path), record_viewer_data=False)
         driver.add_recorder(rec)
-        driver.recording_options["includes"] = ["*"]
+        # Design variables, objective and constraints are always recorded; add the blade loads
+        # and power. Recording every output costs a third of the run in JSON encoding.
+        driver.recording_options["includes"] = ["power", "Np", "Tp", "radii", "tip_mach"]
+        driver.recording_options["record_inputs"] = False
         driver.recording_options["record_desvars"] = True
         driver.recording_options["record_objectives"] = True
         driver.recording_options["record_constraints"] = True
