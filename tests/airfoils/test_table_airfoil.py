@@ -154,6 +154,18 @@ def test_full_circle_and_wrapping(mh117):
     np.testing.assert_allclose(mh117.evaluate(a - 4 * np.pi, 1e6, 0.0).cd, r.cd, rtol=1e-12)
 
 
+def test_continuous_where_alpha_wraps(mh117):
+    """+180 deg and -180 deg are one angle: values and slopes nearly agree there (the fit is
+    not exactly periodic; it is trained on the table repeated 20 deg beyond ±180 deg)."""
+    re_number = np.array([1e5, 3e5, 1e6, 2e6, 3e6])
+    below, above = mh117.evaluate(np.pi - 1e-9, re_number, 0.2), mh117.evaluate(
+        -np.pi + 1e-9, re_number, 0.2)
+    np.testing.assert_allclose(below.cl, above.cl, atol=0.01)
+    np.testing.assert_allclose(below.cd, above.cd, rtol=0.01)
+    np.testing.assert_allclose(below.dcl_dalpha, above.dcl_dalpha, rtol=0.03)
+    np.testing.assert_allclose(below.dcd_dalpha, above.dcd_dalpha, atol=0.015)
+
+
 def test_reynolds_outside_the_table_is_held_constant(mh117):
     a = np.radians(np.linspace(-8, 16, 9))
     lo, hi = mh117.reynolds_range

@@ -36,17 +36,17 @@ def test_negative_side_is_the_mirror():
     np.testing.assert_allclose(neg.cd, pos.cd, atol=1e-14)
 
 
-@pytest.mark.parametrize("side", [1.0, -1.0])
-def test_partials_match_complex_step(side):
+@pytest.mark.parametrize("side, cd_reverse", [(1.0, None), (-1.0, None), (1.0, 0.02)])
+def test_partials_match_complex_step(side, cd_reverse):
     a = side * np.radians(np.array([15.0, 30.0, 60.0, 89.0, 91.0, 135.0, 179.0]))
     args = [a, side * AS, side * CLS, CDS, CDMAX]
-    ref = viterna_extension(*args)
+    ref = viterna_extension(*args, cd_reverse)
     h = 1e-30
     names = {1: "alpha_stall", 2: "cl_stall", 3: "cd_stall", 4: "cd_max", 0: "alpha"}
     for k, name in names.items():
         cargs = [np.asarray(v, dtype=complex) for v in args]
         cargs[k] = cargs[k] + 1j * h
-        r = viterna_extension(*cargs)
+        r = viterna_extension(*cargs, cd_reverse)
         for out in ("cl", "cd"):
             attr = f"d{out}_d{name}"
             expected = getattr(ref, attr) if hasattr(ref, attr) else 0.0
@@ -72,11 +72,15 @@ def test_extend_polar_covers_full_circle_and_keeps_data():
     np.testing.assert_array_equal(cle[k:k + a.size], cl)
     np.testing.assert_array_equal(cde[k:k + a.size], cd)
     assert np.all(cde > 0)
+    # one reverse-flow drag for both sides: the full-circle polar is continuous at +-180 deg
+    assert cde[0] == pytest.approx(cde[-1]) and cde[0] == pytest.approx(2 * cd.min())
+    assert cle[0] == pytest.approx(0.0, abs=1e-12) and cle[-1] == pytest.approx(0.0, abs=1e-12)
 
 
-def _comp_problem(n, grid):
+def _comp_problem(n, grid, cd_reverse=None):
     prob = om.Problem(reports=False)
-    prob.model.add_subsystem("v", ViternaComp(num_nodes=n, alpha=grid), promotes=["*"])
+    prob.model.add_subsystem("v", ViternaComp(num_nodes=n, alpha=grid, cd_reverse=cd_reverse),
+                             promotes=["*"])
     prob.setup(force_alloc_complex=True)
     return prob
 
@@ -98,10 +102,11 @@ def test_component_values_and_partials():
 
 def test_component_negative_side_and_bad_input():
     grid = -np.radians(np.linspace(12.0, 180.0, 8))
-    prob = _comp_problem(2, grid)
+    prob = _comp_problem(2, grid, cd_reverse=0.02)
     prob.set_val("alpha_stall", -np.radians([10.0, 11.0]))
     prob.set_val("cl_stall", [-0.8, -0.7])
     prob.run_model()
+    assert prob.get_val("cd")[0, -1] == pytest.approx(0.02)
     data = prob.check_partials(method="cs", out_stream=None)
     assert_check_partials(data, atol=1e-10, rtol=1e-10)
     prob.set_val("alpha_stall", -np.radians([10.0, 13.0]))   # grid point -12 deg now before stall

@@ -14,8 +14,9 @@ How the airfoil model is built (once per data file and settings):
    these samples. Evaluating it is a gather and a few small products in numpy, about ten
    times faster than SMT's own predict, and its derivatives are exact for what it evaluates.
 4. The grid samples are cached on disk (see :func:`default_cache_dir`), keyed by a hash of
-   the table file's bytes and every setting; a missing, stale, unreadable or corrupt cache
-   file is rebuilt, never trusted.
+   the table file's bytes, CDmax, every setting, the SMT version and the source of this module
+   and of the Viterna module; a missing, stale, unreadable or corrupt cache file is rebuilt,
+   never trusted.
 
 Evaluation is complex-step safe: cell indices come from the real parts, the polynomials are
 evaluated with the (complex) local coordinates.
@@ -40,7 +41,8 @@ CACHE_ENV_VAR = "PROPNOISE_CACHE_DIR"
 DEFAULT_SETTINGS = {
     "extension_step_deg": 1.0,
     "rmtb_order": 4,
-    "rmtb_num_ctrl_alpha": 720,
+    "rmtb_num_ctrl_alpha": 800,
+    "periodic_pad_deg": 20.0,
     "rmtb_num_ctrl_log_re": 12,
     "rmtb_energy_weight": 1e-8,
     "rmtb_regularization_weight": 0.0,
@@ -71,11 +73,16 @@ def default_cache_dir():
 
 
 def cache_key(table_bytes, cd_max, settings):
-    """Hash of everything the fitted grid depends on (data, CDmax, settings, code versions)."""
+    """Hash of everything the fitted grid depends on: the data, CDmax, the settings, the SMT
+    version and the source code of the extension and fit (so editing either refits)."""
     import smt
+
+    from propnoise.airfoils import viterna
 
     h = hashlib.sha256()
     h.update(table_bytes)
+    for module_file in (viterna.__file__, __file__):
+        h.update(Path(module_file).read_bytes())
     meta = {"cd_max": float(cd_max), "settings": settings, "format": CACHE_FORMAT_VERSION,
             "smt": getattr(smt, "__version__", "?")}
     h.update(json.dumps(meta, sort_keys=True).encode())
@@ -189,16 +196,23 @@ def fit_grid(table, cd_max, settings):
     from smt.surrogate_models import RMTB
 
     step = np.radians(settings["extension_step_deg"])
+    pad = np.radians(settings["periodic_pad_deg"])
     xs, ys = [], []
     for re_number, a, cl, cd in zip(table.reynolds, table.alpha, table.cl, table.cd):
         ae, cle, cde = extend_polar(a, cl, cd, cd_max, step=step)
+        # Repeat the table periodically a little beyond ±180 deg, so that the fit (which
+        # knows no periodicity) is smooth, not just continuous, where alpha wraps around.
+        lo, hi = ae[1:] < -np.pi + pad, ae[:-1] > np.pi - pad
+        ae = np.concatenate([ae[:-1][hi] - 2 * np.pi, ae, ae[1:][lo] + 2 * np.pi])
+        cle = np.concatenate([cle[:-1][hi], cle, cle[1:][lo]])
+        cde = np.concatenate([cde[:-1][hi], cde, cde[1:][lo]])
         xs.append(np.column_stack([ae, np.full(ae.size, np.log10(re_number))]))
         ys.append(np.column_stack([cle, np.log(cde)]))
     x, yt = np.vstack(xs), np.vstack(ys)
     y_lo, y_hi = np.log10(table.reynolds[0]), np.log10(table.reynolds[-1])
     if y_hi <= y_lo:
         raise ValueError(f"{table.path}: the table needs at least two Reynolds numbers")
-    model = RMTB(xlimits=np.array([[-np.pi, np.pi], [y_lo, y_hi]]),
+    model = RMTB(xlimits=np.array([[-np.pi - pad, np.pi + pad], [y_lo, y_hi]]),
                  order=settings["rmtb_order"],
                  num_ctrl_pts=[settings["rmtb_num_ctrl_alpha"],
                                settings["rmtb_num_ctrl_log_re"]],

@@ -19,7 +19,10 @@ horizontal-axis wind turbines", NASA TM-82944, NASA Lewis Research Center, 1982.
 Beyond ±90 degrees (flow from the trailing edge) this module uses a flat plate, a modelling
 choice of propnoise, not part of the reference: ``CL = A1 sin(2 a)`` (continuous with the
 Viterna lift, value and slope, at ±90 deg and zero at ±180 deg) and
-``CD = CDmax sin**2(a) + CDs cos**2(a)`` (CDmax at ±90 deg; the stall drag at ±180 deg).
+``CD = CDmax sin**2(a) + CDr cos**2(a)`` (CDmax at ±90 deg, CDr at ±180 deg). CDr, the drag in
+reverse flow at zero incidence, defaults to the stall drag CDs; :func:`extend_polar` uses one
+value for both sides (twice the polar's minimum drag), so that the full-circle polar is
+continuous at ±180 deg.
 
 The formulas are odd in (a, as, CLs) for lift and even for drag, so one expression serves both
 sides: a stall point with ``as > 0`` extends the polar to ``as <= a <= pi``, one with ``as < 0``
@@ -58,7 +61,7 @@ class ViternaResult:
     dcd_dcd_max: np.ndarray
 
 
-def viterna_extension(alpha, alpha_stall, cl_stall, cd_stall, cd_max):
+def viterna_extension(alpha, alpha_stall, cl_stall, cd_stall, cd_max, cd_reverse=None):
     """Post-stall lift and drag at ``alpha`` from the stall point, with all partials.
 
     Parameters
@@ -72,6 +75,8 @@ def viterna_extension(alpha, alpha_stall, cl_stall, cd_stall, cd_max):
         Lift and drag coefficients at the stall point.
     cd_max : array_like
         Drag coefficient at 90 degrees.
+    cd_reverse : float, optional
+        Drag coefficient at ±180 degrees (a constant); default ``cd_stall``.
 
     Returns
     -------
@@ -121,20 +126,22 @@ def viterna_extension(alpha, alpha_stall, cl_stall, cd_stall, cd_max):
     cl_v = A1 * np.sin(2 * a) + A2 * g
     cd_v = B1 * sa**2 + B2 * ca
     cl_r = A1 * np.sin(2 * a)
-    cd_r = cdm * sa**2 + cds_ * ca**2
+    cdr = cds_ if cd_reverse is None else cd_reverse
+    cd_r = cdm * sa**2 + cdr * ca**2
+    dcdr_dcds = 1.0 if cd_reverse is None else 0.0
 
     zeros = np.zeros_like(cl_v)
     return ViternaResult(
         cl=np.where(reverse, cl_r, cl_v),
         cd=np.where(reverse, cd_r, cd_v),
         dcl_dalpha=np.where(reverse, 2 * A1 * np.cos(2 * a), 2 * A1 * np.cos(2 * a) + A2 * dg),
-        dcd_dalpha=np.where(reverse, 2 * (cdm - cds_) * sa * ca, 2 * B1 * sa * ca - B2 * sa),
+        dcd_dalpha=np.where(reverse, 2 * (cdm - cdr) * sa * ca, 2 * B1 * sa * ca - B2 * sa),
         dcl_dalpha_stall=np.where(reverse, zeros, dA2_das * g),
         dcl_dcl_stall=np.where(reverse, zeros, dA2_dcls * g),
         dcl_dcd_max=np.where(reverse, 0.5 * np.sin(2 * a),
                              0.5 * np.sin(2 * a) + dA2_dcdm * g),
         dcd_dalpha_stall=np.where(reverse, zeros, dB2_das * ca),
-        dcd_dcd_stall=np.where(reverse, ca**2, dB2_dcds * ca),
+        dcd_dcd_stall=np.where(reverse, dcdr_dcds * ca**2, dB2_dcds * ca),
         dcd_dcd_max=np.where(reverse, sa**2, sa**2 + dB2_dcdm * ca),
     )
 
@@ -144,7 +151,9 @@ def extend_polar(alpha, cl, cd, cd_max, step=np.radians(2.0)):
 
     The data are used over their whole (converged) range; the extension takes over at the
     last point (positive stall side) and the first point (negative side), so both ends must
-    be on the right side of zero angle of attack.
+    be on the right side of zero angle of attack. Both sides share the reverse-flow drag
+    at ±180 deg, taken as twice the polar's minimum drag (in reverse flow the sharp trailing
+    edge leads and separates the flow; a propnoise assumption, outside any validated range).
 
     Parameters
     ----------
@@ -168,7 +177,8 @@ def extend_polar(alpha, cl, cd, cd_max, step=np.radians(2.0)):
     n_lo = max(int(np.ceil((a_lo + np.pi) / step)), 2)
     ext_hi = np.linspace(a_hi, np.pi, n_hi + 1)[1:]
     ext_lo = np.linspace(-np.pi, a_lo, n_lo + 1)[:-1]
-    hi = viterna_extension(ext_hi, a_hi, cl[-1], cd[-1], cd_max)
-    lo = viterna_extension(ext_lo, a_lo, cl[0], cd[0], cd_max)
+    cd_reverse = 2.0 * float(np.min(cd))
+    hi = viterna_extension(ext_hi, a_hi, cl[-1], cd[-1], cd_max, cd_reverse)
+    lo = viterna_extension(ext_lo, a_lo, cl[0], cd[0], cd_max, cd_reverse)
     return (np.concatenate([ext_lo, alpha, ext_hi]), np.concatenate([lo.cl, cl, hi.cl]),
             np.concatenate([lo.cd, cd, hi.cd]))

@@ -19,6 +19,8 @@ class ViternaComp(om.ExplicitComponent):
     alpha : ndarray, (num_points,)
         Extension grid, rad, on the stall side of every node's stall angle (all above a
         positive stall angle up to pi, or all below a negative one down to -pi).
+    cd_reverse : float or None
+        Drag coefficient at ±180 deg; None (default) uses each node's ``cd_stall``.
 
     Inputs
     ------
@@ -41,6 +43,8 @@ class ViternaComp(om.ExplicitComponent):
     def initialize(self):
         self.options.declare("num_nodes", types=int, default=1)
         self.options.declare("alpha", types=np.ndarray, desc="extension grid, rad")
+        self.options.declare("cd_reverse", default=None, types=(float, type(None)),
+                             desc="drag coefficient at ±180 deg (constant); None: cd_stall")
 
     def setup(self):
         n = self.options["num_nodes"]
@@ -69,7 +73,8 @@ class ViternaComp(om.ExplicitComponent):
         a_s = inputs["alpha_stall"][:, None]
         try:
             return viterna_extension(self._grid[None, :], a_s, inputs["cl_stall"][:, None],
-                                     inputs["cd_stall"][:, None], inputs["cd_max"][:, None])
+                                     inputs["cd_stall"][:, None], inputs["cd_max"][:, None],
+                                     self.options["cd_reverse"])
         except ValueError as exc:
             raise InputRangeError(f"{self.msginfo}: {exc}") from None
 
