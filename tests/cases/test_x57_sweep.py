@@ -72,7 +72,8 @@ def test_case1_short_sweep_and_resume(tmp_path):
     for k in range(3):
         assert (out / f"point_{k:02d}.sqlite").stat().st_size > 0
     text = "".join(lines)
-    assert text.count("point ") == 3 and "3/3" in text and "[" in text
+    assert text.count("point ") == 4 and "3/3" in text and "[" in text
+    assert text.count("backward pass") == 1  # point 2 re-solved from point 3's design
 
     from propnoise.cases import plotting
 
@@ -86,7 +87,7 @@ def test_case1_short_sweep_and_resume(tmp_path):
     on_disk["points"] = on_disk["points"][:2]
     (out / "results.json").write_text(json.dumps(on_disk))
     resumed = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, resume=True,
-                              stream=False, reference_starts=[], **FAST)
+                              stream=False, reference_starts=[], repair=False, **FAST)
     assert resumed["points"][:2] == on_disk["points"]  # untouched, not recomputed
     assert len(resumed["points"]) == 3
     _check_point(resumed["points"][2], ref)
@@ -97,7 +98,7 @@ def test_case1_short_sweep_and_resume(tmp_path):
     spoiled["points"][1]["efficiency"] = spoiled["points"][2]["efficiency"] - 0.01
     (out / "results.json").write_text(json.dumps(spoiled))
     repaired = sweep.run_sweep(1, points=3, final_delta=-0.2, output_dir=out, resume=True,
-                               stream=False, reference_starts=[], **FAST)
+                               stream=False, reference_starts=[], repair="needed", **FAST)
     assert "re-solved from point 3" in repaired["points"][1]["message"]
     _check_point(repaired["points"][1], ref)
     assert repaired["points"][1]["efficiency"] >= repaired["points"][2]["efficiency"]

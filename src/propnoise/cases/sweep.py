@@ -3,8 +3,8 @@
 The first point is the unconstrained optimum; its OASPL becomes ``oaspl_ref_db``. Every later
 point constrains ``OASPL - oaspl_ref_db`` to its target (equality) and is warm-started from the
 last successful point; the unconstrained point is solved from a few starting blades (the
-paper's first) and the best kept, and a backward pass re-solves any point that a tighter
-neighbour beats (the problem is multimodal with the MH117 polars); a point whose warm start
+paper's first) and the best kept, and a backward pass re-solves every point from its tighter
+neighbour's optimum, keeping the better (the problem is multimodal with the MH117 polars); a point whose warm start
 fails is retried from those cold starting blades. After every point ``DIR/results.json`` is rewritten atomically (temporary
 file + ``os.replace``), so a killed sweep loses at most the point in progress and ``--resume``
 continues after the last finished point. Each optimization's history goes to
@@ -194,13 +194,13 @@ def run_point(case, target, oaspl_ref, design, *, optimizer, diameter_max, recor
     return rec
 
 
-def _better(a, b):
-    """Is results entry ``a`` preferable to ``b`` (success first, then efficiency)?"""
+def _better(a, b, margin=0.0):
+    """Is results entry ``a`` preferable to ``b`` (success first, then efficiency + margin)?"""
     if a["success"] != b["success"]:
         return a["success"]
     ea = a["efficiency"] if a["efficiency"] is not None else -np.inf
     eb = b["efficiency"] if b["efficiency"] is not None else -np.inf
-    return ea > eb
+    return ea > eb + margin
 
 
 def design_from_record(rec):
@@ -288,8 +288,10 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     reference_starts : list of dict or None
         Starting designs for the unconstrained point (best successful one kept); None uses
         :func:`propnoise.cases.x57.reference_starts`; ``[]`` or one design: a single start.
-    repair : bool
-        Run the backward repair pass (see the module docstring).
+    repair : bool or "needed"
+        Backward pass: True re-solves every constrained point from its tighter neighbour's
+        design (keeping the better), "needed" only where the front rises or a point failed,
+        False skips it.
     **problem_kwargs
         Passed to :func:`propnoise.cases.x57.make_problem` (airfoil, maxiter, num_times, ...).
     """
@@ -384,26 +386,32 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         say(format_point(k, total, rec))
         say(progress_bar(k + 1, total, time.perf_counter() - start))
 
-    # Backward repair: a tighter target's optimum is feasible for a looser one (the OASPL
-    # constraint is active), so the front must not rise as the target tightens. Where it does,
-    # or where a point failed, the looser point is re-solved from its tighter neighbour's design
-    # and the better result kept. This only matters with a multimodal airfoil model.
+    # Backward pass: a tighter target's optimum is feasible for a looser one (the OASPL
+    # constraint is active), so the front must not rise as the target tightens. Each point (or,
+    # with repair="needed", only one that its tighter neighbour beats or that failed) is
+    # re-solved from its tighter neighbour's design and the better result kept. With a
+    # multimodal airfoil model this moves points from poor local optima onto a better branch.
     if repair:
         points = data["points"]
         for k in range(len(points) - 2, 0, -1):
             nxt, cur = points[k + 1], points[k]
             if not nxt["success"]:
                 continue
-            if cur["success"] and cur["efficiency"] >= nxt["efficiency"] - 1e-7:
+            if repair == "needed" and cur["success"] and cur["efficiency"] >= nxt["efficiency"]:
                 continue
             rec = solve(k, design_from_record(nxt), tag="_repair")
-            rec["iterations"] += cur["iterations"]
-            rec["wall_s"] += cur["wall_s"]
-            if _better(rec, cur):
+            spent_iters = rec["iterations"] + cur["iterations"]
+            spent_s = rec["wall_s"] + cur["wall_s"]
+            if _better(rec, cur, margin=1e-6):
                 rec["message"] += f" (re-solved from point {k + 2}'s design)"
                 points[k] = rec
-                write_json_atomic(out_dir / RESULTS_FILE, data)
-                say("repaired " + format_point(k, total, rec))
+                verdict = "improved"
+            else:
+                verdict = "kept"
+            # the cost of the attempt is charged to the point either way
+            points[k]["iterations"], points[k]["wall_s"] = spent_iters, spent_s
+            write_json_atomic(out_dir / RESULTS_FILE, data)
+            say(f"backward pass, {verdict}: " + format_point(k, total, points[k]))
         ref_eff = points[0]["efficiency"] if points and points[0]["success"] else None
         best_other = max((p["efficiency"] for p in points[1:] if p["success"]), default=None)
         if ref_eff is not None and best_other is not None and best_other > ref_eff + 1e-7:
