@@ -177,21 +177,23 @@ class TableAirfoil:
         re_flat = Re.ravel()
         m = Mach.ravel()
         ar, rer, mr = np.real(a), np.real(re_flat), np.real(m)
-        # One combined test on the fast path; the shared validator words the error.
-        if not (np.isfinite(ar.sum()) and rer.min(initial=np.inf) > 0.0
-                and np.isfinite(rer.sum()) and mr.min(initial=0.0) >= 0.0
-                and mr.max(initial=0.0) < 1.0):
+        # Scalar tests of the extremes on the fast path (NaN fails every comparison); the
+        # shared validator words the error.
+        a_min, a_max = ar.min(), ar.max()
+        re_min, re_max = rer.min(), rer.max()
+        m_min, m_max = mr.min(), mr.max()
+        if not (-np.inf < a_min and a_max < np.inf and 0.0 < re_min and re_max < np.inf
+                and 0.0 <= m_min and m_max < 1.0):
             validate_airfoil_inputs(alpha, Re, Mach, f"{self.name}.evaluate")
-        turns = np.floor((ar + np.pi) / _TWO_PI)
-        if turns.any():
-            a = a - _TWO_PI * turns
+        if a_min < -np.pi or a_max >= np.pi:
+            a = a - _TWO_PI * np.floor((ar + np.pi) / _TWO_PI)
 
         g = self._grid
         y = np.log10(re_flat)
-        yr = np.real(y)
-        inside = (yr > g.y0) & (yr < g.y_max)
-        all_inside = inside.all()
+        all_inside = np.log10(re_min) > g.y0 and np.log10(re_max) < g.y_max
         if not all_inside:
+            yr = np.real(y)
+            inside = (yr > g.y0) & (yr < g.y_max)
             y = np.where(yr <= g.y0, g.y0, np.where(yr >= g.y_max, g.y_max, y))
         R = g.evaluate_rows(a, y)
         cl, log_cd, dcl_dy, dlogcd_dy, dcl_da, dlogcd_da = R
@@ -205,8 +207,8 @@ class TableAirfoil:
         dcd_da = cd * dlogcd_da
         if self.compressibility:
             inv_beta = 1.0 / np.sqrt(1.0 - m * m)
-            dcl_dm = cl * m * inv_beta**3
             cl = cl * inv_beta
+            dcl_dm = cl * (m * inv_beta * inv_beta)
             dcl_da = dcl_da * inv_beta
             dcl_dre = dcl_dre * inv_beta
         else:
