@@ -109,7 +109,21 @@ class TableAirfoil:
       there (continuous values, a kink in the Re slope at the table ends).
     * Prandtl–Glauert, when on, divides ``cl`` (and its alpha and Re derivatives) by
       ``sqrt(1 - M**2)``; ``cd`` is not corrected, so ``dcd_dMach`` is zero.
-    * ``evaluate`` is complex-step safe in alpha, Re and Mach.
+    * ``evaluate`` is complex-step safe in alpha, Re and Mach (cells are chosen from the real
+      parts; the cubic patches are evaluated with the complex coordinates), so models built on
+      it can check their partials with ``method="cs"``.
+    * The model is C1 everywhere (value and first derivatives continuous across cells and where
+      the Viterna extension meets the data); its derivatives are exact for what it evaluates.
+
+    Accuracy of the MH117 model against the converged XFOIL points it was fitted to (tested in
+    ``tests/airfoils/test_table_airfoil.py``): below the cl-max angle, |cl error| <= 0.02 at
+    every Reynolds number and cd within 4 % for Re >= 2e5 (6 % at Re = 1e5, where XFOIL's own
+    results jump between laminar-bubble states); over the whole converged range, for
+    Re >= 5e5, |cl error| <= 0.02 and cd within 4 %. Typical (rms) cd errors are about 1 %.
+
+    Cost: the first fit takes a few seconds (SMT RMTB + sampling), then loads from the cache in
+    about 0.15 s; one evaluation of 300 points with all derivatives about 0.1-0.15 ms
+    (``benchmarks/bench_airfoil.py``). The cell coefficient table takes about 33 MB.
 
     Attributes
     ----------
