@@ -30,6 +30,7 @@ def test_implements_the_protocol(mh117):
         assert getattr(r, name).shape == (3, 4)
     scalar = mh117.evaluate(0.05, 1e6, 0.3)
     assert np.ndim(scalar.cl) == 0
+    assert mh117.evaluate(np.zeros((0, 3)), 1e6, 0.3).dcd_dRe.shape == (0, 3)
 
 
 def test_derivatives_match_finite_differences(mh117):

@@ -190,6 +190,9 @@ class TableAirfoil:
         a = alpha.ravel()
         re_flat = Re.ravel()
         m = Mach.ravel()
+        if a.size == 0:
+            empty = np.zeros(shape, dtype=np.result_type(a, re_flat, m, float))
+            return AirfoilCoefficients(*(empty.copy() for _ in range(8)))
         ar, rer, mr = np.real(a), np.real(re_flat), np.real(m)
         # Scalar tests of the extremes on the fast path (NaN fails every comparison); the
         # shared validator words the error.
