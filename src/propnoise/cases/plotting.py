@@ -85,32 +85,44 @@ def _front(data):
     return ok, bad
 
 
-def plot_efficiency_front(fronts, path, show_limit=True):
+def plot_efficiency_front(fronts, path, show_limit=True, absolute=False):
     """Efficiency versus achieved ΔOASPL; ``fronts`` is a list of (label, results dict).
 
     With ``show_limit`` the ideal actuator-disk efficiency at each front's diameter is drawn
-    as a dashed line (no propeller of that size can be above it).
+    as a dashed line (no propeller of that size can be above it). With ``absolute`` a second
+    panel shows efficiency versus the absolute OASPL (each front's ΔOASPL is measured from its
+    own unconstrained optimum, as in the paper).
     """
     from propnoise.cases import x57
 
-    fig, (ax,) = _figure()
+    fig, axes = _figure(ncols=2 if absolute else 1)
+    ax = axes[0]
     for label, data in fronts:
         ok, bad = _front(data)
         line = ax.plot([p["delta_oaspl_db"] for p in ok], [100 * p["efficiency"] for p in ok],
                        "o-", label=label)
+        color = line[0].get_color()
         d = _front_diameter(data)
         if show_limit and d:
             rho = x57.atmosphere_at_altitude()[0]
             eta = x57.actuator_disk_efficiency(x57.THRUST_N, x57.FLIGHT_SPEED_M_S, rho, d)
-            ax.axhline(100 * eta, ls="--", lw=1, color=line[0].get_color(),
-                       label=f"actuator-disk limit, D = {d:.2f} m: {100 * eta:.1f}%")
+            for a in axes:
+                a.axhline(100 * eta, ls="--", lw=1, color=color,
+                          label=f"actuator-disk limit, D = {d:.2f} m: {100 * eta:.1f}%")
         if bad:
             ax.plot([p["delta_oaspl_db"] for p in bad], [100 * p["efficiency"] for p in bad],
-                    "x", color=line[0].get_color(), label=f"{label}: not converged")
+                    "x", color=color, label=f"{label}: not converged")
+        if absolute:
+            axes[1].plot([p["oaspl_db"] for p in ok], [100 * p["efficiency"] for p in ok], "o-",
+                         color=color, label=label)
     ax.set_xlabel("ΔOASPL, dB (re the unconstrained optimum)")
-    ax.set_ylabel("efficiency, %")
-    ax.invert_xaxis()
-    ax.grid(True, alpha=0.3)
+    if absolute:
+        axes[1].set_xlabel("OASPL, dB re 20 µPa (rotor plane, 10 m)")
+        axes[1].legend(fontsize=8)
+    for a in axes:
+        a.set_ylabel("efficiency, %")
+        a.invert_xaxis()
+        a.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
     return path
@@ -162,7 +174,7 @@ def plot_sweep(data, output_dir, compare=()):
     others = [load_results(c) if not isinstance(c, dict) else c for c in compare]
     if others:
         fronts = [(_front_label(d), d) for d in [data] + others]
-        files.append(plot_efficiency_front(fronts, out / f"{stem}_fronts.png"))
+        files.append(plot_efficiency_front(fronts, out / f"{stem}_fronts.png", absolute=True))
     return files
 
 
