@@ -18,6 +18,8 @@ Command line (also reached through ``examples/x57_case1.py`` and ``examples/x57_
 """
 
 import argparse
+import contextlib
+import io
 import json
 import math
 import os
@@ -163,7 +165,10 @@ def run_point(case, target, oaspl_ref, design, *, optimizer, diameter_max, recor
         prob = x57.make_problem(case=case, delta_oaspl_db=delta, oaspl_ref_db=oaspl_ref,
                                 optimizer=optimizer, diameter_max=diameter_max,
                                 recorder_path=recorder_path, design=design, **problem_kwargs)
-        failed = prob.run_driver()
+        # OpenMDAO prints "Optimization FAILED" banners; the result is reported on the point's
+        # progress line and in results.json instead, so keep the sweep's output one line/point.
+        with contextlib.redirect_stdout(io.StringIO()):
+            failed = prob.run_driver()
         ok, iters, message = _optimizer_report(prob, failed)
         _finish_at_optimizer_solution(prob)
         evaluations = int(getattr(prob.driver, "iter_count", 0))
