@@ -117,7 +117,8 @@ class HermiteGrid:
         ftu = nodes[..., 3] * self.alpha_step * self.y_step
         G = np.empty((n_out, na - 1, ny - 1, 4, 4))
         for r, (arr_v, arr_t) in enumerate(((f, ft), (fu, ftu))):
-            # columns 0,1 hold values (r=0) at u=0,1; columns 2,3 u-derivatives (r=1)
+            # columns 0, 1: values at u = 0, 1 (r = 0); columns 2, 3: their u-derivatives
+            # (r = 1); rows 0, 1: at t = 0, 1; rows 2, 3: the t-derivatives there.
             c0 = 2 * r
             G[..., 0, c0] = arr_v[:, :-1, :-1]
             G[..., 0, c0 + 1] = arr_v[:, :-1, 1:]
@@ -181,13 +182,6 @@ class HermiteGrid:
         R *= t
         R += P[:k]
         return R
-
-    def evaluate(self, alpha, y, y_inside):
-        """Like :meth:`evaluate_rows`, returned as ``val, dval_dalpha, dval_dy``, each (n, 2);
-        the y derivative is zeroed where ``y_inside`` is False."""
-        R = self.evaluate_rows(alpha, y)
-        n_out = self.num_out
-        return (R[:n_out].T, R[2 * n_out:].T, (R[n_out:2 * n_out] * y_inside).T)
 
 
 def fit_grid(table, cd_max, settings):
