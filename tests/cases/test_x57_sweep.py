@@ -27,6 +27,7 @@ def _rho():
 def _check_point(p, oaspl_ref, nr=15):
     assert POINT_KEYS <= set(p)
     assert p["success"], p["message"]
+    assert p["model_evaluations"] >= p["iterations"] > 0 and p["wall_s"] > 0
     assert p["thrust_n"] == pytest.approx(700.0, abs=sweep.THRUST_TOL_N)
     assert p["delta_oaspl_db"] == pytest.approx(p["delta_target_db"], abs=sweep.DELTA_TOL_DB)
     assert p["oaspl_db"] - oaspl_ref == pytest.approx(p["delta_oaspl_db"], abs=1e-9)

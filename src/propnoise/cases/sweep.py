@@ -170,8 +170,8 @@ def run_point(case, target, oaspl_ref, design, *, optimizer, diameter_max, recor
         with contextlib.redirect_stdout(io.StringIO()):
             failed = prob.run_driver()
         ok, iters, message = _optimizer_report(prob, failed)
+        evaluations = int(getattr(prob.driver, "iter_count", 0))  # run_model resets it
         _finish_at_optimizer_solution(prob)
-        evaluations = int(getattr(prob.driver, "iter_count", 0))
         thrust = float(prob.get_val("thrust", units="N")[0])
         problems = []
         if not abs(thrust - x57.THRUST_N) <= THRUST_TOL_N:
@@ -344,7 +344,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             return _failed_record(targets[k], 0, 0.0, "no reference OASPL: the unconstrained "
                                   "point did not produce one", design)
         designs = [design] if starts is None else starts
-        best, spent_iters, spent_s = None, 0, 0.0
+        best, spent_iters, spent_s, spent_evals = None, 0, 0.0, 0
         for j, d in enumerate(designs):
             suffix = tag + ("" if j == 0 else f"_start{j}")
             rec = run_point(case, targets[k], oaspl_ref, d, optimizer=optimizer,
@@ -353,6 +353,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
                             problem_kwargs=problem_kwargs)
             spent_iters += rec["iterations"]
             spent_s += rec["wall_s"]
+            spent_evals += rec["model_evaluations"]
             if best is None or _better(rec, best):
                 best = rec
         if len(designs) > 1:
@@ -360,6 +361,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             best["message"] += (f" (best of {len(designs)} starting designs; iterations and "
                                 "time are the total over all of them)")
         best["iterations"], best["wall_s"] = spent_iters, spent_s
+        best["model_evaluations"] = spent_evals
         return best
 
     # Forward pass: the unconstrained optimum, then each target warm-started from the last
@@ -372,13 +374,14 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         if k > 0 and not rec["success"] and reference_starts and data["oaspl_ref_db"] is not None:
             # the continuation failed: try the cold starting blades and keep the best
             cold = solve(k, None, reference_starts, tag="_cold")
-            cold["iterations"] += rec["iterations"]
-            cold["wall_s"] += rec["wall_s"]
+            for key in ("iterations", "wall_s", "model_evaluations"):
+                cold[key] += rec[key]
             if _better(cold, rec):
                 cold["message"] += " (warm start failed; solved from the cold starting blades)"
                 rec = cold
             else:
-                rec["iterations"], rec["wall_s"] = cold["iterations"], cold["wall_s"]
+                for key in ("iterations", "wall_s", "model_evaluations"):
+                    rec[key] = cold[key]
         if k == 0 and rec["oaspl_db"] is not None:
             data["oaspl_ref_db"] = rec["oaspl_db"]
             if not rec["success"]:
@@ -405,8 +408,8 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             if repair == "needed" and cur["success"] and cur["efficiency"] >= nxt["efficiency"]:
                 continue
             rec = solve(k, design_from_record(nxt), tag="_repair")
-            spent_iters = rec["iterations"] + cur["iterations"]
-            spent_s = rec["wall_s"] + cur["wall_s"]
+            spent = {key: rec[key] + cur[key]
+                     for key in ("iterations", "wall_s", "model_evaluations")}
             if _better(rec, cur, margin=1e-6):
                 rec["message"] += f" (re-solved from point {k + 2}'s design)"
                 points[k] = rec
@@ -414,7 +417,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             else:
                 verdict = "kept"
             # the cost of the attempt is charged to the point either way
-            points[k]["iterations"], points[k]["wall_s"] = spent_iters, spent_s
+            points[k].update(spent)
             write_json_atomic(out_dir / RESULTS_FILE, data)
             say(f"backward pass, {verdict}: " + format_point(k, total, points[k]))
         ref_eff = points[0]["efficiency"] if points and points[0]["success"] else None
