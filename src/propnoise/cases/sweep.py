@@ -481,8 +481,12 @@ def main(argv=None, case=None):
     if not args.no_plots:
         from propnoise.cases import plotting
 
-        files = plotting.plot_sweep(data, out_dir, compare=list(args.compare))
-        print("figures: " + ", ".join(str(f) for f in files))
+        try:
+            files = plotting.plot_sweep(data, out_dir, compare=list(args.compare))
+        except ImportError as exc:  # matplotlib is optional (pip install "propnoise[plot]")
+            print(f"figures skipped: {exc}")
+        else:
+            print("figures: " + ", ".join(str(f) for f in files))
     return 0 if n_ok == len(data["points"]) else 1
 
 
