@@ -2,14 +2,23 @@
 
 The first point is the unconstrained optimum; its OASPL becomes ``oaspl_ref_db``. Every later
 point constrains ``OASPL - oaspl_ref_db`` to its target (equality) and is warm-started from the
-last successful point; the unconstrained point is solved from a few starting blades (the
-paper's first) and the best kept, and a backward pass re-solves every point from its tighter
-neighbour's optimum, keeping the better (the problem is multimodal with the MH117 polars); a point whose warm start
-fails is retried from those cold starting blades. After every point ``DIR/results.json`` is rewritten atomically (temporary
-file + ``os.replace``), so a killed sweep loses at most the point in progress and ``--resume``
+last successful point.
+
+The problem is multimodal with the MH117 polars, so three safeguards are added:
+
+* the unconstrained point is solved from a few starting blades (the paper's first) and the
+  best is kept;
+* a point whose warm start fails is retried from those cold starting blades;
+* a backward pass re-solves every constrained point from its tighter neighbour's optimum and
+  keeps the better result (a tighter target's optimum is feasible for a looser one, so the
+  front cannot rise as the target tightens). A sweep resumed after its forward pass repeats
+  the backward pass, which can only improve points.
+
+After every point ``DIR/results.json`` is rewritten atomically (temporary file +
+``os.replace``), so a killed sweep loses at most the point in progress and ``--resume``
 continues after the last finished point. Each optimization's history goes to
-``DIR/point_NN.sqlite`` (OpenMDAO ``SqliteRecorder``). A point whose optimizer fails, or raises,
-is recorded with ``success: false`` and its message, and the sweep goes on.
+``DIR/point_NN*.sqlite`` (OpenMDAO ``SqliteRecorder``). A point whose optimizer fails, or
+raises, is recorded with ``success: false`` and its message, and the sweep goes on.
 
 Command line (also reached through ``examples/x57_case1.py`` and ``examples/x57_case2.py``)::
 
@@ -338,12 +347,13 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     first_new = len(data["points"])
     total = len(targets)
 
-    def solve(k, design, starts=None, tag=""):
+    def solve(k, start_design, starts=None, tag=""):
+        """Point k from ``start_design`` (or the best of ``starts``), costs summed."""
         oaspl_ref = data["oaspl_ref_db"] if k > 0 else None
         if k > 0 and oaspl_ref is None:
             return _failed_record(targets[k], 0, 0.0, "no reference OASPL: the unconstrained "
-                                  "point did not produce one", design)
-        designs = [design] if starts is None else starts
+                                  "point did not produce one", start_design)
+        designs = [start_design] if starts is None else starts
         best, spent_iters, spent_s, spent_evals = None, 0, 0.0, 0
         for j, d in enumerate(designs):
             suffix = tag + ("" if j == 0 else f"_start{j}")
@@ -367,10 +377,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     # Forward pass: the unconstrained optimum, then each target warm-started from the last
     # successful point.
     for k in range(first_new, total):
-        starts = None
-        if k == 0:
-            starts = reference_starts if reference_starts is not None else None
-        rec = solve(k, design, starts)
+        rec = solve(k, design, reference_starts if k == 0 else None)
         if k > 0 and not rec["success"] and reference_starts and data["oaspl_ref_db"] is not None:
             # the continuation failed: try the cold starting blades and keep the best
             cold = solve(k, None, reference_starts, tag="_cold")
