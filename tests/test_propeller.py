@@ -73,14 +73,19 @@ def _fast_airfoil():
                            re_exponent=0.2, prandtl_glauert=True)
 
 
-def _x57_group_problem(num_nodes=1, num_times=32, omega=(236.0,), diameter=(1.5,)):
+def _x57_group_problem(num_nodes=1, num_times=32, omega=(236.0,), diameter=(1.5,),
+                       airfoil=None):
     from propnoise.propeller import PropellerNoiseGroup
 
     nr = 15
+    if airfoil is None:
+        airfoil, area = _fast_airfoil(), 0.07
+    else:
+        area = None  # the table airfoil knows its section area
     prob = om.Problem(reports=False)
     prob.model.add_subsystem(
-        "prop", PropellerNoiseGroup(num_nodes=num_nodes, num_radial=nr, airfoil=_fast_airfoil(),
-                                    area_coefficient=0.07, num_times=num_times),
+        "prop", PropellerNoiseGroup(num_nodes=num_nodes, num_radial=nr, airfoil=airfoil,
+                                    area_coefficient=area, num_times=num_times),
         promotes=["*"])
     prob.setup(mode="rev")
     prob.set_val("altitude", np.full(num_nodes, 10.0), units="m")
@@ -107,6 +112,20 @@ def test_coupled_totals_match_finite_differences():
                              method="fd", form="central", step=1e-6, step_calc="rel_avg",
                              out_stream=None)
     assert_check_totals(data, atol=1e-6, rtol=1e-6)
+
+
+def test_coupled_totals_with_mh117_match_finite_differences():
+    """The examples' airfoil (XFOIL polars + smooth surrogate) through the whole model."""
+    from openmdao.utils.assert_utils import assert_check_totals
+
+    from propnoise.airfoils import load_airfoil
+
+    prob = _x57_group_problem(omega=(200.0,), diameter=(2.0,), airfoil=load_airfoil("mh117"))
+    data = prob.check_totals(of=["efficiency", "thrust", "oaspl"],
+                             wrt=["chord", "theta", "diameter", "omega"],
+                             method="fd", form="central", step=1e-6, step_calc="rel_avg",
+                             out_stream=None)
+    assert_check_totals(data, atol=1e-5, rtol=1e-5)
 
 
 def test_coupled_model_matches_actuator_disk_bound_and_vectorizes():
