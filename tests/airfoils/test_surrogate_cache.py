@@ -125,4 +125,6 @@ def test_named_airfoils_found_in_an_installed_package_layout(tmp_path, monkeypat
     dirs = table_airfoil.airfoil_data_dirs()
     assert dirs[0] == pkg / "data" / "airfoils"
     assert table_airfoil._resolve_polar("synth") == pkg / "data" / "airfoils" / "synth.polar"
-    assert Path(table_airfoil._resolve_polar("mh117")).name == "mh117.polar"  # source tree
+    source_tree = Path(table_airfoil.__file__).resolve().parents[3] / "data" / "airfoils"
+    if source_tree.is_dir():  # editable install / checkout: the source tree is searched too
+        assert Path(table_airfoil._resolve_polar("mh117")).name == "mh117.polar"
