@@ -20,6 +20,27 @@ def test_default_output_dirs():
     assert str(sweep.default_output_dir(1)) == os.path.join("results", "x57_case1")
     assert str(sweep.default_output_dir(2)) == os.path.join("results", "x57_case2")
     assert str(sweep.default_output_dir(2, 3.0)) == os.path.join("results", "x57_case2_dmax3")
+    assert str(sweep.default_output_dir(1, airfoil="analytic")) == os.path.join(
+        "results", "x57_case1_analytic")
+
+
+def test_analytic_mh117_fit_follows_the_xfoil_table():
+    """The closed-form cross-check airfoil against the XFOIL polar it was fitted to."""
+    from pathlib import Path
+
+    polar = Path(__file__).resolve().parents[2] / "data" / "airfoils" / "mh117.polar"
+    if not polar.exists():
+        pytest.skip(f"{polar} not found")
+    table = np.loadtxt(polar, comments="#")
+    for re_number, cd_rtol in ((5e5, 0.08), (1e6, 0.13)):
+        rows = table[(table[:, 0] == re_number) & (table[:, 1] >= -2) & (table[:, 1] <= 6)]
+        assert len(rows) > 20
+        airfoil, area = x57.analytic_mh117_fit()
+        c = airfoil.evaluate(np.deg2rad(rows[:, 1]), np.full(len(rows), re_number),
+                             np.zeros(len(rows)))
+        assert np.max(np.abs(c.cl - rows[:, 2])) < 0.035
+        assert np.max(np.abs(c.cd / rows[:, 3] - 1)) < cd_rtol
+    assert 0.05 < area < 0.08  # MH117 is about 9.8% thick
 
 
 def test_atomic_json_write_replaces_and_leaves_no_temporaries(tmp_path):

@@ -58,11 +58,14 @@ def sweep_targets(points, final_delta):
     return [float(round(d, 10)) for d in np.linspace(0.0, float(final_delta), int(points))]
 
 
-def default_output_dir(case, diameter_max=x57.DIAMETER_MAX_M):
-    """``results/x57_caseN/``; the larger-diameter variant of case 2 gets its own folder."""
+def default_output_dir(case, diameter_max=x57.DIAMETER_MAX_M, airfoil=x57.AIRFOIL_NAME):
+    """``results/x57_caseN/``; the larger-diameter variant of case 2 and runs with another
+    airfoil get their own folders (``..._dmax3``, ``..._analytic``)."""
     name = f"x57_case{case}"
     if case == 2 and not math.isclose(diameter_max, x57.DIAMETER_MAX_M):
         name += f"_dmax{diameter_max:g}"
+    if str(airfoil).lower() != x57.AIRFOIL_NAME:
+        name += "_" + Path(str(airfoil)).stem.lower()
     return Path("results") / name
 
 
@@ -455,6 +458,9 @@ def build_parser(case=None):
     p.add_argument("--resume", action="store_true",
                    help="continue after the last finished point of DIR/results.json")
     p.add_argument("--maxiter", type=int, default=150, help="optimizer iteration limit per point")
+    p.add_argument("--airfoil", default=x57.AIRFOIL_NAME,
+                   help="section model: 'mh117' (default, the paper's), 'analytic' (a smooth "
+                        "closed-form fit to MH117, see x57.analytic_mh117_fit) or a polar file")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--compare", type=Path, nargs="*", default=(),
                    help="other results folders whose fronts go on the efficiency figure")
@@ -471,12 +477,20 @@ def main(argv=None, case=None):
         except ImportError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
-    out_dir = args.output or default_output_dir(case, args.diameter_max)
+    out_dir = args.output or default_output_dir(case, args.diameter_max, args.airfoil)
+    airfoil_kwargs = {}
     try:
+        if args.airfoil.lower() == "analytic":
+            airfoil, area = x57.analytic_mh117_fit()
+            airfoil_kwargs = {"airfoil": airfoil, "area_coefficient": area}
+        elif args.airfoil.lower() != x57.AIRFOIL_NAME:
+            from propnoise.airfoils import load_airfoil
+
+            airfoil_kwargs = {"airfoil": load_airfoil(args.airfoil)}
         data = run_sweep(case, points=args.points, final_delta=args.final_delta,
                          output_dir=out_dir, optimizer=args.optimizer,
                          diameter_max=args.diameter_max, resume=args.resume,
-                         maxiter=args.maxiter)
+                         maxiter=args.maxiter, **airfoil_kwargs)
     except ValueError as exc:  # bad settings (e.g. a --resume that does not match)
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -57,6 +57,27 @@ def default_airfoil():
     return _AIRFOIL_CACHE[AIRFOIL_NAME]
 
 
+def analytic_mh117_fit():
+    """A smooth closed-form polar fitted to the MH117 XFOIL table, and MH117's section area.
+
+    ``cl = 6.0 (alpha + 3.06 deg) / sqrt(1 - M**2)``, ``cd = (0.0081 - 0.0096 cl + 0.0119 cl**2)
+    (Re / 5e5)**-0.25`` — fitted by hand to the XFOIL polar at Re = 5e5 (lift slope and zero-lift
+    angle from cl at -3..5 deg; drag through cl = 0, 0.44, 0.86; the Reynolds exponent from the
+    5e5 and 1e6 polars). No stall. It is a cross-check of the study with a section model that is
+    smooth and monotonic in Reynolds number (``--airfoil analytic``).
+
+    Returns
+    -------
+    (AnalyticAirfoil, float)
+        The airfoil and the area coefficient to pass with it.
+    """
+    from propnoise.airfoils import AnalyticAirfoil
+
+    airfoil = AnalyticAirfoil(cl_alpha=6.0, alpha0=np.deg2rad(-3.06), cd0=0.0081, cd1=-0.0096,
+                              cd2=0.0119, re_ref=5e5, re_exponent=0.25, prandtl_glauert=True)
+    return airfoil, float(default_airfoil().area_coefficient)
+
+
 def atmosphere_at_altitude(altitude=ALTITUDE_M):
     """ISA density, speed of sound and viscosity at ``altitude`` (floats)."""
     from propnoise.atmosphere import isa_troposphere
