@@ -1,7 +1,10 @@
 """The MH117 table airfoil: accuracy against its XFOIL data, derivatives, smoothness, inputs."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
+from scipy.interpolate import CubicSpline
 
 from propnoise.airfoils import Airfoil, load_airfoil
 from propnoise.airfoils.viterna import viterna_extension
@@ -100,21 +103,66 @@ def test_published_facts_survive_the_fit(mh117_incompressible):
     assert slope == pytest.approx(6.3, abs=0.4)
 
 
+# Smoothness check across a junction: over a window of +-0.2 deg sampled every 1e-4 deg, the
+# value may change by no more than its largest slope allows, and the slope by no more than a
+# bounded curvature allows. The fitted MH117 model reaches about 800 per rad**2 in cl near the
+# junctions; a kink (a jump in slope) of 0.07 per rad, the smallest of a piecewise
+# data/Viterna model of the MH117 table, would show up as 4e4 per rad**2.
+JUNCTION_STEP = np.radians(1e-4)
+JUNCTION_HALF_WIDTH = 2000
+MAX_CURVATURE = 2000.0           # per rad**2
+
+
+def _junction_defects(evaluate, a_j):
+    """Worst value-continuity ratio and worst curvature of cl and cd across ``a_j``."""
+    x = a_j + JUNCTION_STEP * np.arange(-JUNCTION_HALF_WIDTH, JUNCTION_HALF_WIDTH + 1)
+    r = evaluate(x)
+    defects = {}
+    for out in OUTPUTS:
+        value, slope = getattr(r, out), getattr(r, f"d{out}_dalpha")
+        value_ratio = np.abs(np.diff(value)).max() / (np.abs(slope).max() * JUNCTION_STEP)
+        curvature = np.abs(np.diff(slope)).max() / JUNCTION_STEP
+        defects[out] = (value_ratio, curvature)
+    return defects
+
+
+def _piecewise_data_viterna(a, cl, cd, cd_max, end):
+    """Counter-example for the check: data by cubic spline inside, Viterna–Janetzke beyond the
+    last (``end = -1``) or first (``end = 0``) data point, with no blending."""
+    spl_cl, spl_cd = CubicSpline(a, cl), CubicSpline(a, cd)
+
+    def evaluate(x):
+        beyond = x > a[-1] if end == -1 else x < a[0]
+        xv = np.maximum(x, a[-1]) if end == -1 else np.minimum(x, a[0])
+        v = viterna_extension(xv, a[end], cl[end], cd[end], cd_max)
+        xs = np.clip(x, a[0], a[-1])
+        return SimpleNamespace(cl=np.where(beyond, v.cl, spl_cl(xs)),
+                               dcl_dalpha=np.where(beyond, v.dcl_dalpha, spl_cl(xs, 1)),
+                               cd=np.where(beyond, v.cd, spl_cd(xs)),
+                               dcd_dalpha=np.where(beyond, v.dcd_dalpha, spl_cd(xs, 1)))
+    return evaluate
+
+
 def test_viterna_junction_is_smooth(mh117_incompressible):
-    """Where the extension meets the data (first/last converged XFOIL angle), the model is
-    continuous in value and slope and follows both the data and the Viterna curve."""
+    """Where the extension meets the data (first/last converged XFOIL angle of every Reynolds
+    number), cl, cd and both alpha slopes are continuous: no jump in value, no kink in slope.
+    The same check rejects the obvious piecewise model (data spline, then Viterna), whose
+    slopes jump there; beyond the junction the model follows Viterna–Janetzke."""
     foil = mh117_incompressible
-    eps = 1e-9
     for re_number, a, cl, cd in zip(foil.table.reynolds, foil.table.alpha, foil.table.cl,
                                     foil.table.cd):
         for end in (0, -1):
             a_j = a[end]
-            left = foil.evaluate(a_j - eps, re_number, 0.0)
-            right = foil.evaluate(a_j + eps, re_number, 0.0)
+            where = f"Re {re_number:g}, junction at {np.degrees(a_j):g} deg"
+            model = _junction_defects(lambda x: foil.evaluate(x, re_number, 0.0), a_j)
+            piecewise = _junction_defects(
+                _piecewise_data_viterna(a, cl, cd, foil.cd_max, end), a_j)
             for out in OUTPUTS:
-                assert getattr(left, out) == pytest.approx(getattr(right, out), rel=1e-6)
-                assert getattr(left, f"d{out}_dalpha") == pytest.approx(
-                    getattr(right, f"d{out}_dalpha"), rel=1e-5, abs=1e-6)
+                value_ratio, curvature = model[out]
+                assert value_ratio <= 1.0 + 1e-6, f"{out} jumps ({where})"
+                assert curvature <= MAX_CURVATURE, f"{out} slope kinks ({where})"
+                # the check is sharp enough to see a real kink
+                assert piecewise[out][1] > 10 * MAX_CURVATURE, f"piecewise {out} ({where})"
             # 3 deg into the extension the model follows Viterna-Janetzke
             sign = 1.0 if end == -1 else -1.0
             a_ext = a_j + sign * np.radians(3.0)

@@ -8,40 +8,55 @@ from openmdao.utils.assert_utils import assert_check_partials
 from propnoise.atmosphere import ISAAtmosphereComp, isa_troposphere
 from propnoise.errors import InputRangeError
 
-# ICAO standard atmosphere (geopotential altitude): sea level and the tropopause.
-# (h [m], T [K], p [Pa], rho [kg/m^3], a [m/s], mu [Pa s])
+# Published standard-atmosphere tables (independent of our code):
+# * ICAO Doc 7488/3, Manual of the ICAO Standard Atmosphere (1993), and the identical
+#   U.S. Standard Atmosphere, 1976 (NOAA-S/T 76-1562), Table I, by *geopotential* altitude H.
+#   Six significant figures. Both tables were computed with R = R*/M0 = 8314.32/28.9644 =
+#   287.0531 J/(kg K); ISO 2533 (and this kernel) use 287.05287, which moves p and rho by up
+#   to 2.5e-6 relative at 10 km, so these rows are checked to 5e-6 (T to 2e-6).
+# (H [m], T [K], p [Pa], rho [kg/m^3], a [m/s], mu [Pa s] or None where not quoted)
 ICAO_GEOPOTENTIAL = [
-    (0.0, 288.15, 101325.0, 1.2250, 340.294, 1.7894e-5),
-    (11000.0, 216.65, 22632.0, 0.36392, 295.07, 1.4216e-5),
+    (0.0, 288.15, 101325.0, 1.225, 340.294, 1.7894e-5),
+    (1000.0, 281.65, 89874.6, 1.11164, 336.434, None),
+    (5000.0, 255.65, 54019.9, 0.736116, 320.529, None),
+    (10000.0, 223.15, 26436.3, 0.412707, 299.463, None),
 ]
-# U.S. Standard Atmosphere 1976 tables, tabulated by *geometric* altitude z.
+# The same tables to five significant figures (checked to 2e-4, the rounding of the table):
+# the tropopause by geopotential altitude H, and three rows of the U.S. Standard Atmosphere
+# 1976 by *geometric* altitude z.
+ICAO_TROPOPAUSE = (11000.0, 216.65, 22632.0, 0.36392, 295.07, 1.4216e-5)
 USSA76_GEOMETRIC = [
     (1000.0, 281.651, 89876.0, 1.1117, 336.43, 1.7579e-5),
     (5000.0, 255.676, 54048.0, 0.73643, 320.55, 1.6282e-5),
     (10000.0, 223.252, 26500.0, 0.41351, 299.53, 1.4577e-5),
 ]
-EARTH_RADIUS_USSA76 = 6356766.0  # m, for geometric -> geopotential altitude
+EARTH_RADIUS_USSA76 = 6356766.0  # m, r0 of USSA76, for geometric -> geopotential altitude
 
 
-def _check_row(h, T, p, rho, a, mu):
+def _check_row(h, T, p, rho, a, mu, rtol):
     s = isa_troposphere(np.array([h]))
-    np.testing.assert_allclose(s.temperature, T, rtol=2e-5)
-    np.testing.assert_allclose(s.pressure, p, rtol=2e-4)
-    np.testing.assert_allclose(s.rho, rho, rtol=2e-4)
-    np.testing.assert_allclose(s.c0, a, rtol=1e-4)
-    np.testing.assert_allclose(s.mu, mu, rtol=3e-4)
+    np.testing.assert_allclose(s.temperature, T, rtol=2e-6)
+    np.testing.assert_allclose(s.pressure, p, rtol=rtol)
+    np.testing.assert_allclose(s.rho, rho, rtol=rtol)
+    np.testing.assert_allclose(s.c0, a, rtol=rtol)
+    if mu is not None:   # viscosity is tabulated to five figures in both tables
+        np.testing.assert_allclose(s.mu, mu, rtol=3e-5)
 
 
-@pytest.mark.parametrize("row", ICAO_GEOPOTENTIAL)
+@pytest.mark.parametrize("row", ICAO_GEOPOTENTIAL, ids=lambda r: f"H={r[0]:g}m")
 def test_icao_table(row):
-    _check_row(*row)
+    _check_row(*row, rtol=5e-6)
 
 
-@pytest.mark.parametrize("row", USSA76_GEOMETRIC)
+def test_icao_tropopause():
+    _check_row(*ICAO_TROPOPAUSE, rtol=2e-4)
+
+
+@pytest.mark.parametrize("row", USSA76_GEOMETRIC, ids=lambda r: f"z={r[0]:g}m")
 def test_ussa76_table(row):
     z = row[0]
     h = EARTH_RADIUS_USSA76 * z / (EARTH_RADIUS_USSA76 + z)
-    _check_row(h, *row[1:])
+    _check_row(h, *row[1:], rtol=2e-4)
 
 
 def test_derivatives_match_complex_step():
