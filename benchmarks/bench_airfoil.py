@@ -1,7 +1,8 @@
 """Time the MH117 airfoil model (goal: values + all 8 derivatives for 300 points <= 0.2 ms).
 
-Also times the first (cold) SMT fit into an empty cache folder, loading the cached fit, and,
-for comparison, SMT's own predict on the same points.
+Also times the first (cold) SMT fit into an empty cache folder, loading the cached fit (goal:
+well under 1 s), and the complex-step evaluation. Random points in the operating range:
+alpha -10..25 deg, Re 4e5..3e6, Mach 0.2..0.6.
 
     python benchmarks/bench_airfoil.py [--points 300] [--repeats 2000] [--no-cold]
 """
@@ -18,14 +19,16 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--points", type=int, default=300)
     p.add_argument("--repeats", type=int, default=2000)
-    p.add_argument("--no-cold", action="store_true", help="skip the cold-fit timing")
+    p.add_argument("--no-cold", action="store_true",
+                   help="skip the cold-fit timing and use the user's cache folder")
     args = p.parse_args()
 
     t0 = time.perf_counter()
     from propnoise.airfoils import load_airfoil
     print(f"import propnoise.airfoils: {time.perf_counter() - t0:.2f} s")
 
-    with tempfile.TemporaryDirectory() as cache:
+    with tempfile.TemporaryDirectory() as tmp:
+        cache = None if args.no_cold else tmp
         if not args.no_cold:
             t0 = time.perf_counter()
             load_airfoil("mh117", cache_dir=cache)

@@ -112,8 +112,11 @@ def test_bad_coordinate_file(tmp_path):
     bad[4] = "0.5 0.1 0.2"
     with pytest.raises(ValueError, match=r"foil2\.dat, line 5: expected two numbers"):
         read_selig_coordinates(_write(tmp_path, "\n".join(bad), "foil2.dat"))
-    with pytest.raises(ValueError, match=r"foil3\.dat: only 3 coordinate points"):
+    with pytest.raises(ValueError, match=r"foil3\.dat, line 4: .*only 3 coordinate points"):
         read_selig_coordinates(_write(tmp_path, "F\n1 0\n0 0\n1 0\n", "foil3.dat"))
+    (tmp_path / "foil4.dat").write_bytes(b"F\n\xff\xfe 0\n")
+    with pytest.raises(ValueError, match=r"foil4\.dat.*cannot be read"):
+        read_selig_coordinates(tmp_path / "foil4.dat")
     with pytest.raises(ValueError, match=r"missing\.dat.*does not exist"):
         read_selig_coordinates(tmp_path / "missing.dat")
 

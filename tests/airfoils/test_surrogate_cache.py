@@ -64,6 +64,21 @@ def test_changed_data_or_settings_do_not_reuse_the_cache(tmp_path):
     assert not other_cdmax.cache_info["from_cache"]
 
 
+def test_cache_follows_the_data_not_the_comments(tmp_path):
+    polar = _write_foil(tmp_path / "data")
+    first = _load(polar, tmp_path / "cache")
+    polar.write_text("# regenerated on another day\n" + polar.read_text())
+    again = _load(polar, tmp_path / "cache")
+    assert again.cache_info["from_cache"] and again.cache_info["key"] == first.cache_info["key"]
+
+
+def test_unknown_setting_rejected(tmp_path):
+    polar = _write_foil(tmp_path / "data")
+    with pytest.raises(ValueError, match="rmtb_num_ctrl_alfa"):
+        TableAirfoil(polar, cd_max=1.3, cache_dir=tmp_path / "cache",
+                     settings=dict(SMALL, rmtb_num_ctrl_alfa=50))
+
+
 @pytest.mark.parametrize("damage", ["garbage", "truncated", "wrong_key", "nan_nodes", "empty"])
 def test_corrupt_cache_is_rebuilt(tmp_path, damage):
     polar = _write_foil(tmp_path / "data")

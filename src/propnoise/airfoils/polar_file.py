@@ -149,11 +149,15 @@ def read_selig_coordinates(path):
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"airfoil coordinate file '{path}' does not exist")
-    lines = path.read_text().splitlines()
+    try:
+        lines = path.read_text().splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"airfoil coordinate file '{path}' cannot be read: {exc}") from exc
     if not lines:
         raise ValueError(f"{path}: empty coordinate file")
     name = lines[0].strip()
     points = []
+    lineno = 1
     for lineno, raw in enumerate(lines[1:], start=2):
         text = raw.strip()
         if not text:
@@ -170,5 +174,6 @@ def read_selig_coordinates(path):
             raise ValueError(f"{path}, line {lineno}: non-finite coordinate '{text}'")
         points.append((x, y))
     if len(points) < 10:
-        raise ValueError(f"{path}: only {len(points)} coordinate points; at least 10 needed")
+        raise ValueError(f"{path}, line {lineno}: the file ends after only {len(points)} "
+                         "coordinate points; at least 10 are needed")
     return name, np.array(points)

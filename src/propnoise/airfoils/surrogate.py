@@ -14,7 +14,7 @@ How the airfoil model is built (once per data file and settings):
    these samples. Evaluating it is a gather and a few small products in numpy, about ten
    times faster than SMT's own predict, and its derivatives are exact for what it evaluates.
 4. The grid samples are cached on disk (see :func:`default_cache_dir`), keyed by a hash of
-   the table file's bytes, CDmax, every setting, the SMT version and the source of this module
+   the parsed table, CDmax, every setting, the SMT version and the source of this module
    and of the Viterna module; a missing, stale, unreadable or corrupt cache file is rebuilt,
    never trusted.
 
@@ -72,15 +72,20 @@ def default_cache_dir():
     return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "propnoise"
 
 
-def cache_key(table_bytes, cd_max, settings):
-    """Hash of everything the fitted grid depends on: the data, CDmax, the settings, the SMT
-    version and the source code of the extension and fit (so editing either refits)."""
+def cache_key(table, cd_max, settings):
+    """Hash of everything the fitted grid depends on: the data as parsed (the very arrays the
+    fit is given, so neither a file edited after reading nor a change of the reader can pair a
+    fit with other data), CDmax, the settings, the SMT version and the source code of the
+    extension and fit (so editing either refits)."""
     import smt
 
     from propnoise.airfoils import viterna
 
     h = hashlib.sha256()
-    h.update(table_bytes)
+    for arrays in ([table.reynolds], table.alpha, table.cl, table.cd):
+        for arr in arrays:
+            h.update(np.ascontiguousarray(arr, dtype="<f8").tobytes())
+            h.update(b"|")
     for module_file in (viterna.__file__, __file__):
         h.update(Path(module_file).read_bytes())
     meta = {"cd_max": float(cd_max), "settings": settings, "format": CACHE_FORMAT_VERSION,
@@ -249,7 +254,7 @@ def load_or_fit_grid(table, cd_max, settings, cache_dir, name):
     info : dict
         ``cache_file`` (Path or None), ``from_cache`` (bool), ``key`` (str).
     """
-    key = cache_key(table.path.read_bytes(), cd_max, settings)
+    key = cache_key(table, cd_max, settings)
     cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     cache_file = cache_dir / f"{name}-{key[:20]}.npz"
     grid = _read_cache(cache_file, key)

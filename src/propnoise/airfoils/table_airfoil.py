@@ -156,6 +156,10 @@ class TableAirfoil:
         self.thickness = float(max_thickness(xy))
         self.cd_max = cd_max
         self.compressibility = bool(compressibility)
+        unknown = sorted(set(settings or {}) - set(DEFAULT_SETTINGS))
+        if unknown:   # a misspelt setting would silently fit with the default
+            raise ValueError(f"unknown airfoil fit setting(s) {unknown}; known: "
+                             f"{sorted(DEFAULT_SETTINGS)}")
         self.settings = dict(DEFAULT_SETTINGS, **(settings or {}))
         self.reynolds_range = (float(self.table.reynolds[0]), float(self.table.reynolds[-1]))
         self._grid, self.cache_info = load_or_fit_grid(self.table, cd_max, self.settings,
