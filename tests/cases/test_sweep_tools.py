@@ -127,3 +127,37 @@ def test_progress_line_and_bar():
     bar = sweep.progress_bar(3, 11, 30.0, width=11)
     assert bar.startswith("[###........] 3/11")
     assert "eta   80.0 s" in bar
+
+
+def test_make_problem_encodes_tables_1_to_3():
+    from propnoise.airfoils import AnalyticAirfoil
+
+    fast = {"airfoil": AnalyticAirfoil(), "area_coefficient": 0.07, "num_times": 16}
+    prob = x57.make_problem(case=2, delta_oaspl_db=-2.0, oaspl_ref_db=90.0, diameter_max=3.0,
+                            **fast)
+    prob.final_setup()
+    assert prob.get_val("altitude", units="m")[0] == 10.0
+    assert prob.get_val("v", units="m/s")[0] == 77.2
+    assert prob.get_val("hub_diameter", units="m")[0] == 0.3
+    assert prob.get_val("observer_position", units="m").tolist() == [[[0.0, 0.0, -10.0]]]
+    theta = np.rad2deg(prob.get_val("theta", units="rad")[0])
+    assert theta[0] == pytest.approx(65.0) and theta[-1] == pytest.approx(25.0)
+    assert np.all(prob.get_val("chord", units="m") == 0.10)
+    dvs = prob.model.get_design_vars(use_prom_ivc=True)
+    assert set(dvs) == {"chord", "theta", "diameter", "omega"}
+    assert np.all(dvs["chord"]["lower"] == 0.01) and np.all(dvs["chord"]["upper"] == 0.5)
+    assert np.allclose(np.rad2deg(dvs["theta"]["lower"]), 20.0)
+    assert np.allclose(np.rad2deg(dvs["theta"]["upper"]), 90.0)
+    assert dvs["diameter"]["lower"] == 0.75 and dvs["diameter"]["upper"] == 3.0
+    # the starting rotation rate is moved onto its (tip Mach 0.97 at D = 3 m) upper bound
+    assert prob.get_val("omega", units="rad/s")[0] == pytest.approx(dvs["omega"]["upper"])
+    cons = prob.model.get_constraints(use_prom_ivc=True)
+    assert cons["thrust"]["equals"] == 700.0
+    assert cons["oaspl"]["equals"] == pytest.approx(88.0)
+    assert cons["tip_mach"]["upper"] == pytest.approx(0.9)
+    case1 = x57.make_problem(case=1, **fast)
+    case1.final_setup()
+    assert set(case1.model.get_design_vars(use_prom_ivc=True)) == {"chord", "theta"}
+    assert set(case1.model.get_constraints(use_prom_ivc=True)) == {"thrust"}
+    assert case1.get_val("omega", units="rad/s")[0] == 236.0
+    assert case1.get_val("diameter", units="m")[0] == 1.5

@@ -278,6 +278,14 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
     prob.set_val("hub_diameter", HUB_DIAMETER_M, units="m")
     prob.set_val("observer_position", np.array([[[0.0, 0.0, -OBSERVER_DISTANCE_M]]]), units="m")
     set_design(prob, initial_design(num_radial) if design is None else design)
+    if case == 2:
+        # With a large diameter_max the cruise rate of the starting design can lie above the
+        # rotation-rate bound; start on the bound instead of relying on the optimizer to clip.
+        omega_max = omega_upper_bound(diameter_max, c0)
+        omega = float(prob.get_val("omega", units="rad/s")[0])
+        prob.set_val("omega", min(max(omega, OMEGA_MIN_RAD_S), omega_max), units="rad/s")
+        diameter = float(prob.get_val("diameter", units="m")[0])
+        prob.set_val("diameter", min(max(diameter, DIAMETER_MIN_M), diameter_max), units="m")
     return prob
 
 
