@@ -38,6 +38,16 @@ class PolarTable:
     header: dict = field(default_factory=dict)
 
 
+def _read_lines(path, kind):
+    """The text lines of an airfoil ``kind`` file; ValueError naming it if missing/unreadable."""
+    if not path.is_file():
+        raise ValueError(f"airfoil {kind} file '{path}' does not exist")
+    try:
+        return path.read_text().splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"airfoil {kind} file '{path}' cannot be read: {exc}") from exc
+
+
 def read_polar_file(path):
     """Read a polar table (format in ``data/airfoils/README.md``).
 
@@ -51,12 +61,7 @@ def read_polar_file(path):
         the file and the line.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"airfoil polar file '{path}' does not exist")
-    try:
-        lines = path.read_text().splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"airfoil polar file '{path}' cannot be read: {exc}") from exc
+    lines = _read_lines(path, "polar")
 
     header, columns, rows, line_numbers = {}, None, [], []
     for lineno, raw in enumerate(lines, start=1):
@@ -147,12 +152,7 @@ def read_selig_coordinates(path):
         points; the message names the file and the line.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"airfoil coordinate file '{path}' does not exist")
-    try:
-        lines = path.read_text().splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"airfoil coordinate file '{path}' cannot be read: {exc}") from exc
+    lines = _read_lines(path, "coordinate")
     if not lines:
         raise ValueError(f"{path}: empty coordinate file")
     name = lines[0].strip()
