@@ -33,15 +33,15 @@ CHORD_BOUNDS_M = (0.01, 0.50)
 TWIST_BOUNDS_DEG = (20.0, 90.0)
 DIAMETER_MIN_M = 0.75
 DIAMETER_MAX_M = 2.25
-# --- starting design (Hwang & Ning's starting blade) ---------------------------------------
+# --- starting blade of the study ------------------------------------------------------------
 INITIAL_CHORD_M = 0.10
 INITIAL_TWIST_HUB_DEG = 65.0
 INITIAL_TWIST_TIP_DEG = 25.0
 # --- our choices (not in the paper) -----------------------------------------------------------
-TIP_MACH_MAX = 0.9
-TIP_MACH_HARD_LIMIT = 0.97
-OMEGA_MIN_RAD_S = 50.0
-NUM_TIMES = 32
+TIP_MACH_MAX = 0.9          # tip helical Mach constraint in case 2
+TIP_MACH_HARD_LIMIT = 0.97  # sets the rotation-rate upper bound at diameter_max
+OMEGA_MIN_RAD_S = 50.0      # far below any optimum; keeps the blades from windmilling
+NUM_TIMES = 32              # per blade passage; OASPL equals the 256-sample value to 1e-12 dB
 
 OPTIMIZERS = ("SLSQP", "SNOPT", "IPOPT")
 
