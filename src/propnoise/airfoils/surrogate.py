@@ -282,7 +282,8 @@ def _read_cache(path, key):
     if not path.is_file():
         return None
     try:
-        with np.load(path, allow_pickle=False) as z:
+        # The file is opened here so that it is closed even when np.load rejects it.
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as z:
             if str(z["key"]) != key:
                 raise ValueError("key mismatch")
             a0, ha, y0, hy = (float(v) for v in z["grid"])
