@@ -59,6 +59,24 @@ def record(rpm, observer_motion):
     return data[:, 0], data[:, 1], data[:, 2]
 
 
+def node_trapezoid_lengths(radii):
+    """Element lengths [m] of the trapezoidal rule over the element centres ``radii`` (..., n).
+
+    This is how ANOPP2's lifting line weights its nodes, as these files show: interior
+    weights (r[i+1] - r[i-1])/2 equal the files' ``dr_m`` exactly (interfaces at the midpoints),
+    but the end nodes get half a node spacing, so ANOPP2's line ends at the first and last
+    element centres instead of at Rhub and Rtip. With these lengths our thickness amplitude
+    agrees with ANOPP2's to about 0.05% instead of 0.68% (almost all from the hub element,
+    whose section, 0.064 * (0.41 m)**2, is the largest on the blade).
+    """
+    radii = np.asarray(radii, dtype=float)
+    gaps = np.diff(radii, axis=-1)
+    lengths = np.zeros_like(radii)
+    lengths[..., :-1] += 0.5 * gaps
+    lengths[..., 1:] += 0.5 * gaps
+    return lengths
+
+
 def periodic_mean_square(t, p, period, num_harmonics=64):
     """Mean square of the fluctuation of a periodic record sampled at arbitrary times.
 

@@ -79,30 +79,23 @@ def test_levels_do_not_depend_on_where_the_record_starts():
     np.testing.assert_allclose(prob.get_val("oaspl_a"), la, atol=1e-10)
 
 
-def test_a_weighted_oaspl_of_1khz_tone_equals_its_level():
-    # Two blades at 125 rev/s: BPF = 250 Hz, so harmonic 4 is exactly 1 kHz where A = 0 dB.
-    num_blades, num_times = 2, 16
-    omega = 2.0 * np.pi * 125.0
-    amplitude = 0.8
+@pytest.mark.parametrize(
+    "num_blades, num_times, rev_per_s, harmonic, amplitude, phase, mean, a_db, tol", [
+        # B = 2 at 125 rev/s: BPF = 250 Hz, so harmonic 4 is exactly 1 kHz where A = 0 dB.
+        (2, 16, 125.0, 4, 0.8, 1.1, 3.0, 0.0, 1e-3),
+        # B = 4 at 25 rev/s: BPF = 100 Hz, where IEC 61672-1 Table 3 gives A = -19.1 dB.
+        (4, 12, 25.0, 1, 0.5, 0.0, 0.0, -19.1, 0.05),
+    ])
+def test_a_weighted_oaspl_of_a_tone(num_blades, num_times, rev_per_s, harmonic, amplitude,
+                                    phase, mean, a_db, tol):
+    omega = 2.0 * np.pi * rev_per_s
     prob = _problem(num_times=num_times, num_blades=num_blades)
     prob.set_val("omega", [omega])
-    prob.set_val("p", _record(omega, num_blades, num_times, {4: (amplitude, 1.1)}, 3.0)[None, None])
+    prob.set_val("p", _record(omega, num_blades, num_times, {harmonic: (amplitude, phase)},
+                              mean)[None, None])
     prob.run_model()
-    expected = 20.0 * np.log10(amplitude / np.sqrt(2.0) / P_REF)
-    assert prob.get_val("oaspl_a")[0, 0] == pytest.approx(expected, abs=1e-3)
-
-
-def test_a_weighted_oaspl_of_100hz_tone_uses_iec_table():
-    # B = 4 at 25 rev/s: BPF = 100 Hz, where IEC 61672-1 Table 3 gives A = -19.1 dB.
-    num_blades, num_times = 4, 12
-    omega = 2.0 * np.pi * 25.0
-    amplitude = 0.5
-    prob = _problem(num_times=num_times, num_blades=num_blades)
-    prob.set_val("omega", [omega])
-    prob.set_val("p", _record(omega, num_blades, num_times, {1: (amplitude, 0.0)})[None, None])
-    prob.run_model()
-    expected = 20.0 * np.log10(amplitude / np.sqrt(2.0) / P_REF) - 19.1
-    assert prob.get_val("oaspl_a")[0, 0] == pytest.approx(expected, abs=0.05)
+    expected = 20.0 * np.log10(amplitude / np.sqrt(2.0) / P_REF) + a_db
+    assert prob.get_val("oaspl_a")[0, 0] == pytest.approx(expected, abs=tol)
 
 
 def test_oaspl_a_covers_every_bin_even_when_fewer_harmonics_are_reported():

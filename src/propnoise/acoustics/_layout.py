@@ -24,14 +24,28 @@ DEFAULTS = {
 DEFAULT_OBSERVER = (0.0, 0.0, -10.0)
 
 
-def declare_source_options(options, with_motion=True):
-    """Options every F1A component shares (Dymos style: all sizes are options)."""
+RECORD_SIZES = ("num_nodes", "num_observers", "num_times")
+
+
+def declare_record_options(options):
+    """Sizes of a set of pressure records, (num_nodes, num_observers, num_times)."""
     options.declare("num_nodes", default=1, types=int, desc="number of operating points")
-    options.declare("num_radial", default=15, types=int, desc="lifting-line elements per blade")
-    options.declare("num_blades", default=3, types=int, desc="number of blades")
     options.declare("num_observers", default=1, types=int, desc="number of observers")
     options.declare("num_times", default=64, types=int,
                     desc="observer times per blade passage")
+
+
+def record_shape(options):
+    """Checked (num_nodes, num_observers, num_times) of a record component."""
+    check_sizes(options, RECORD_SIZES)
+    return tuple(options[name] for name in RECORD_SIZES)
+
+
+def declare_source_options(options, with_motion=True):
+    """Options every F1A component shares (Dymos style: all sizes are options)."""
+    declare_record_options(options)
+    options.declare("num_radial", default=15, types=int, desc="lifting-line elements per blade")
+    options.declare("num_blades", default=3, types=int, desc="number of blades")
     if with_motion:
         options.declare("observer_motion", default="with_hub", values=OBSERVER_MOTIONS,
                         desc="'with_hub': observer moves with the hub (periodic signal); "

@@ -3,7 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
-from propnoise.errors import check_positive_option
+from ._layout import declare_record_options, record_shape
 
 
 class AcousticPressureComp(om.ExplicitComponent):
@@ -14,15 +14,10 @@ class AcousticPressureComp(om.ExplicitComponent):
     """
 
     def initialize(self):
-        self.options.declare("num_nodes", default=1, types=int)
-        self.options.declare("num_observers", default=1, types=int)
-        self.options.declare("num_times", default=64, types=int)
+        declare_record_options(self.options)
 
     def setup(self):
-        o = self.options
-        for name in ("num_nodes", "num_observers", "num_times"):
-            check_positive_option(name, o[name])
-        shape = (o["num_nodes"], o["num_observers"], o["num_times"])
+        shape = record_shape(self.options)
         self.add_input("p_thickness", shape=shape, units="Pa")
         self.add_input("p_loading", shape=shape, units="Pa")
         self.add_output("p", shape=shape, units="Pa")

@@ -3,8 +3,9 @@
 import numpy as np
 import openmdao.api as om
 
-from propnoise.errors import InputRangeError, check_finite, check_positive_option
+from propnoise.errors import InputRangeError, check_finite
 
+from ._layout import declare_record_options, record_shape
 from .f1a_kernels import P_REF
 
 
@@ -27,15 +28,10 @@ class OASPLComp(om.ExplicitComponent):
     """
 
     def initialize(self):
-        self.options.declare("num_nodes", default=1, types=int)
-        self.options.declare("num_observers", default=1, types=int)
-        self.options.declare("num_times", default=64, types=int)
+        declare_record_options(self.options)
 
     def setup(self):
-        o = self.options
-        for name in ("num_nodes", "num_observers", "num_times"):
-            check_positive_option(name, o[name])
-        nn, no, nt = o["num_nodes"], o["num_observers"], o["num_times"]
+        nn, no, nt = record_shape(self.options)
         self.add_input("p", shape=(nn, no, nt), units="Pa")
         # OpenMDAO has no decibel unit: dimensionless, documented as dB re 20 uPa.
         self.add_output("oaspl", shape=(nn, no), units=None, desc="OASPL [dB re 20 uPa]")
