@@ -28,6 +28,18 @@ def test_passes_through_stall_point_and_flat_plate_limits():
     assert r45.cl == pytest.approx(CDMAX / 2 + A2 * 0.5 / np.sin(np.pi / 4))
 
 
+def test_joins_the_flat_plate_at_90_deg():
+    """Lift: value and slope continuous at 90 deg (both -CDmax per rad there); drag: value
+    continuous, slope from Viterna's -B2 to the flat plate's 0 (documented, C0 only)."""
+    eps = 1e-9
+    r = viterna_extension(np.array([np.pi / 2 - eps, np.pi / 2 + eps]), AS, CLS, CDS, CDMAX)
+    np.testing.assert_allclose(r.cl, 0.0, atol=1e-8)
+    np.testing.assert_allclose(r.dcl_dalpha, -CDMAX, rtol=1e-8)
+    np.testing.assert_allclose(r.cd, CDMAX, rtol=1e-9)
+    B2 = (CDS - CDMAX * np.sin(AS) ** 2) / np.cos(AS)
+    np.testing.assert_allclose(r.dcd_dalpha, [-B2, 0.0], atol=1e-8)
+
+
 def test_negative_side_is_the_mirror():
     a = np.radians(np.linspace(20.0, 180.0, 17))
     pos = viterna_extension(a, AS, CLS, CDS, CDMAX)

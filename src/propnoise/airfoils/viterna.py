@@ -22,7 +22,11 @@ Viterna lift, value and slope, at ±90 deg and zero at ±180 deg) and
 ``CD = CDmax sin**2(a) + CDr cos**2(a)`` (CDmax at ±90 deg, CDr at ±180 deg). CDr, the drag in
 reverse flow at zero incidence, defaults to the stall drag CDs; :func:`extend_polar` uses one
 value for both sides (twice the polar's minimum drag), so that the full-circle polar is
-continuous at ±180 deg.
+continuous at ±180 deg. At ±90 deg the drag is continuous in value but not in slope (Viterna's
+drag has slope ``-B2`` there, the flat plate zero); the same holds where the extension meets
+the data, since Viterna–Janetzke match the stall point's values, not its slopes. The tables
+are therefore only C0; the smooth surrogate fitted to them
+(:mod:`propnoise.airfoils.surrogate`) is what makes the airfoil model C1.
 
 The formulas are odd in (a, as, CLs) for lift and even for drag, so one expression serves both
 sides: a stall point with ``as > 0`` extends the polar to ``as <= a <= pi``, one with ``as < 0``
