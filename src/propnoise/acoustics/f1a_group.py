@@ -42,6 +42,15 @@ class F1AGroup(om.Group):
 
     ``spl_harmonics`` and ``oaspl_a`` come from :class:`HarmonicsComp` and are meaningful for
     the periodic ``"with_hub"`` record only (a stationary observer's record is not periodic).
+    The Jacobian of ``spl_harmonics`` is dense per record (num_harmonics x num_times), so with
+    the default num_harmonics = (num_times - 1)//2 its storage grows as num_times**2 per
+    observer (at 1024 times it equals that of all the F1A components together); pass a small
+    ``num_harmonics`` for long records.
+
+    Radial quadrature: each element is a compact source at its centre radius with length
+    ``dradii`` (the midpoint rule over the blade when the elements tile Rhub..Rtip). A
+    lifting line integrated by the trapezoidal rule over its nodes, as NASA ANOPP2 does, is
+    reproduced by passing the trapezoid weights as ``dradii`` (see tests/acoustics).
     """
 
     def initialize(self):
