@@ -142,3 +142,20 @@ def test_reverse_and_forward_modes_agree():
         J[mode] = p.compute_totals(of=OUTPUTS, wrt=DESIGN)
     for key in J["fwd"]:
         np.testing.assert_allclose(J["fwd"][key], J["rev"][key], rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("names", [("v",), ("omega", "c0"), ("chord", "mu")])
+def test_loads_gradients_with_a_subset_of_seeds(names):
+    """Seeding only inputs that act through Re/Mach (not alpha) still carries the airfoil slopes."""
+    rng = np.random.default_rng(7)
+    m = 6
+    vals = _station_values(rng.uniform(0.3, 1.0, m), rng, m)
+    opts = dict(num_blades=3, airfoil=AIRFOIL)
+    loads = kernels.blade_loads(**dual.seed(vals, names), **opts)
+    for slot, name in enumerate(names):
+        pert = dict(vals)
+        pert[name] = vals[name] + 1e-30j
+        cs = kernels.blade_loads(**pert, **opts)
+        for out in ("cl", "cd", "Np", "Tp"):
+            np.testing.assert_allclose(loads[out].g[slot], np.imag(cs[out]) / 1e-30, rtol=1e-10,
+                                       atol=1e-12, err_msg=f"{out} wrt {name}")

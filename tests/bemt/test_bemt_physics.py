@@ -103,6 +103,14 @@ def test_loss_factors_vanish_at_hub_and_tip():
     assert np.all(np.diff(F_tip, axis=1) < 0) and np.all(np.diff(F_hub, axis=1) < 0)
     mid = kernels.prandtl_loss(phi, 0.45, Rhub, Rtip, B)
     assert np.all((mid > 0.0) & (mid <= 1.0))
+    # Prandtl's closed form, F = (2/pi) acos(exp(-B (Rtip - r) / (2 r |sin phi|))) times the hub
+    # factor (2/pi) acos(exp(-B (r - Rhub) / (2 Rhub |sin phi|))).
+    s = np.abs(np.sin(phi))
+    f_tip = 2 / np.pi * np.arccos(np.exp(-B * (Rtip - 0.45) / (2 * 0.45 * s)))
+    f_hub = 2 / np.pi * np.arccos(np.exp(-B * (0.45 - Rhub) / (2 * Rhub * s)))
+    np.testing.assert_allclose(mid, f_tip * f_hub, rtol=1e-14)
+    np.testing.assert_allclose(kernels.prandtl_loss(phi, 0.45, Rhub, Rtip, B, True, False),
+                               f_tip, rtol=1e-14)
     # Switched off, the factors are exactly 1; each switch removes only its own factor.
     assert np.all(kernels.prandtl_loss(phi, r_tip, Rhub, Rtip, B, False, False) == 1.0)
     assert np.all(kernels.prandtl_loss(phi, r_tip, Rhub, Rtip, B, False, True) > 0.99)
@@ -181,3 +189,90 @@ def test_buhl_region_joins_momentum_region_continuously():
         ct_buhl = 8.0 / 9.0 + (4.0 * F - 40.0 / 9.0) * a + (50.0 / 9.0 - 4.0 * F) * a**2
         np.testing.assert_allclose(ct_elements, ct_buhl, rtol=1e-12)
         assert np.all((a > 0.4) & np.isfinite(a))
+
+
+def _windmilling_stations():
+    """Windmill states (negative pitch): four heavily loaded (a > 0.4 in the turbine frame),
+    then four just either side of Buhl's switch at a = 0.4 (a ~ 0.381, 0.387, 0.417, 0.405)."""
+    radii = np.array([0.2205, 0.5185, 0.33, 0.45, 0.6062, 0.2203, 0.6318, 0.6078])
+    node = lambda x: np.full(radii.size, x)  # noqa: E731 - each station is its own node
+    return dict(radii=radii[:, None],
+                chord=np.array([0.2823, 0.3819, 0.25, 0.3, 0.1222, 0.0582, 0.2847, 0.0653])[:, None],
+                theta=np.array([-0.3678, -1.3401, -0.45, -0.6, -0.0398, -0.3777, 0.12,
+                               -1.2724])[:, None],
+                Rhub=node(0.15), Rtip=node(0.75),
+                v=np.array([96.69, 69.35, 60.0, 80.0, 28.7038, 78.615, 76.2774, 50.6838]),
+                omega=np.array([117.95, 63.51, 150.0, 90.0, 95.0873, 260.6714, 260.1717,
+                                 64.0943]),
+                rho=node(1.2), mu=node(1.8e-5), c0=node(340.0))
+
+
+def test_windmill_solutions_follow_momentum_then_buhls_empirical_curve():
+    """The solved windmill state obeys momentum theory for a < 0.4 and Buhl's CT(a) above.
+
+    In the turbine frame, a = 1 - u / V with u = W sin(phi) the axial speed at the blade and
+    the local thrust coefficient CT = -B Np / (rho V^2 pi r). Momentum: CT = 4 F a (1 - a);
+    Buhl (NREL/TP-500-36834, 2005): CT = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2 for a > 0.4.
+    """
+    st = _windmilling_stations()
+    opts = dict(num_blades=3, airfoil=AIRFOIL)
+    phi = kernels.solve_inflow(**st, **opts)
+    args = {k: (val if val.ndim == 2 else val[:, None]) for k, val in st.items()}
+    loads = kernels.blade_loads(phi, **args, **opts)
+    r, c, rho, V = args["radii"], args["chord"], args["rho"], args["v"]
+    W = np.sqrt(2 * np.hypot(loads["Np"], loads["Tp"])
+                / (rho * c * np.hypot(loads["cl"], loads["cd"])))
+    a = (1.0 - W * np.sin(phi) / V)[:, 0]
+    F = kernels.prandtl_loss(phi, r, args["Rhub"], args["Rtip"], 3)[:, 0]
+    ct_local = (-3 * loads["Np"] / (rho * V**2 * np.pi * r))[:, 0]
+    assert np.all(phi > 0)
+    high = a > 0.4
+    np.testing.assert_array_equal(high, [True] * 4 + [False, False, True, True])
+    assert np.all(a > 0.375) and np.min(a[high]) < 0.41
+    buhl = 8 / 9 + (4 * F - 40 / 9) * a + (50 / 9 - 4 * F) * a**2
+    momentum = 4 * F * a * (1 - a)
+    np.testing.assert_allclose(ct_local[high], buhl[high], rtol=1e-9)
+    np.testing.assert_allclose(ct_local[~high], momentum[~high], rtol=1e-9)
+    # The two curves are tangent at a = 0.4 but differ by (50/9)(a - 0.4)^2 away from it.
+    assert np.all(np.abs(buhl - momentum) > 1e-4)
+
+
+def test_hover_with_reversed_pitch_mirrors_into_the_brake_region():
+    """Hover, symmetric section: theta -> -theta mirrors the root, phi -> -phi (phi < 0 region).
+
+    With v = 0 the residual is sin(phi)(1 - k) for phi > 0 and sin(phi)(1 + k) for phi < 0,
+    and k is odd under the mirror, so the reversed-pitch root must be exactly -phi: no root
+    exists in (0, pi/2], the solver must find it in Ning's second quadrant.
+    """
+    af = AnalyticAirfoil(cl_alpha=5.8, alpha0=0.0, cd0=0.009, cd1=0.0, cd2=0.012, re_ref=5e5,
+                         re_exponent=0.2)
+    p = x57_problem(airfoil=af)
+    p["v"] = 0.0
+    p.run_model()
+    phi = p["phi"].copy()
+    assert np.all(phi > 0)
+    p["theta"] = -p["theta"]
+    p.run_model()
+    assert np.all(p["phi"] < 0)
+    np.testing.assert_allclose(p["phi"], -phi, rtol=1e-10, atol=1e-13)
+
+
+class _RecordingAirfoil:
+    """Passes through to AIRFOIL and records the Reynolds and Mach numbers it was given."""
+
+    def evaluate(self, alpha, Re, Mach):
+        self.Re, self.Mach = np.array(Re), np.array(Mach)
+        return AIRFOIL.evaluate(alpha, Re, Mach)
+
+
+def test_airfoil_sees_reynolds_and_mach_of_the_uninduced_speed():
+    af = _RecordingAirfoil()
+    p = x57_problem(num_nodes=2, airfoil=af)
+    p["v"] = [77.2, 10.0]
+    p["omega"] = [236.0, 300.0]
+    p["c0"] = [340.25, 320.0]
+    p.run_model()
+    W0 = np.hypot(p["v"][:, None], p["omega"][:, None] * p["radii"])
+    np.testing.assert_allclose(af.Re, p["rho"][:, None] * W0 * p["chord"] / p["mu"][:, None],
+                               rtol=1e-14)
+    np.testing.assert_allclose(af.Mach, W0 / p["c0"][:, None], rtol=1e-14)

@@ -5,6 +5,10 @@ The reference numbers are from CCBlade.jl's test suite (A. Ning, byuflowlab/CCBl
 (aerodynamics4students.com): D = 1.6 m, B = 2, 11 stations from r = 0.08 to 0.8 m, chord
 0.10 m, theta = atan(1 / (2 pi r)) (1 m pitch), cl = 6.2 alpha, cd = 0.008 - 0.003 cl + 0.01 cl^2,
 2100 rpm, rho = 1.225 kg/m^3, no tip or hub loss, rectangular sums with dr = 0.072 m.
+
+The same suite also publishes CCBlade.jl's own solution of a cambered variant (alpha0 = -3 deg,
+V = 5 m/s) to 1e-8: another implementation of Ning's method, against which the propeller-
+convention residual, the induction factors and the loads can be compared station by station.
 """
 
 import numpy as np
@@ -23,8 +27,8 @@ RPM = 2100.0
 D = 1.6
 
 
-def _problem(num_nodes):
-    af = AnalyticAirfoil(cl_alpha=6.2, alpha0=0.0, cd0=0.008, cd1=-0.003, cd2=0.01)
+def _problem(num_nodes, alpha0=0.0):
+    af = AnalyticAirfoil(cl_alpha=6.2, alpha0=alpha0, cd0=0.008, cd1=-0.003, cd2=0.01)
     r = np.linspace(0.08, 0.8, 11)
     p = om.Problem(reports=False)
     # The outermost station sits at r = 0.8 m; with the losses off Rhub/Rtip only bound radii.
@@ -63,8 +67,37 @@ def test_coefficients_and_efficiency_at_20_mps():
     cq = p["torque"][0] / (1.225 * n**2 * D**5)
     assert ct == pytest.approx(CT20, abs=1e-7)
     assert cq == pytest.approx(CQ20, abs=1e-7)
-    # The reference efficiency is published to 7 decimals (rounding alone is 5e-8).
+    # eta = J CT / (2 pi CQ) carries the relative differences of CT (7e-7) and CQ (1e-6) from
+    # the reference: |d eta| = 1.2e-7 here, "about 1e-7" as published.
     assert p["efficiency"][0] == pytest.approx(ETA20, abs=2e-7)
     # efficiency = J CT / (2 pi CQ) with J = V / (n D): a consistency check of the outputs.
     J = 20.0 / (n * D)
     assert p["efficiency"][0] == pytest.approx(J * ct / (2 * np.pi * cq), rel=1e-12)
+
+
+def test_cambered_case_matches_ccblade_jl_station_by_station():
+    """CCBlade.jl's published cambered solution (cl = 6.2 (alpha + 3 deg), V = 5 m/s)."""
+    p = _problem(1, alpha0=np.deg2rad(-3.0))
+    p["v"] = 5.0
+    p.run_model()
+    assert p["thrust"][0] == pytest.approx(1223.0506862888788, abs=1e-6)
+    assert p["torque"][0] == pytest.approx(113.79919472569034, abs=1e-6)
+    i = 3  # CCBlade.jl's out[4], r = 0.296 m
+    expected = dict(Np=427.3902632382494, Tp=122.38414345762305, phi=0.2596455971546484,
+                    alpha=0.23369406105568025, cl=1.773534419416163, cd=0.03413364011028978)
+    for name, ref in expected.items():
+        assert p[name][0, i] == pytest.approx(ref, abs=1e-8), name
+    # Induction factors and relative speed, recovered from the outputs alone:
+    # W^2 = 2 |(Np, Tp)| / (rho c |(cl, cd)|), a = W sin(phi) / V - 1, a' = 1 - W cos(phi) / (Omega r).
+    phi, r = p["phi"][0, i], p["radii"][0, i]
+    W = np.sqrt(2 * np.hypot(p["Np"][0, i], p["Tp"][0, i])
+                / (1.225 * 0.10 * np.hypot(p["cl"][0, i], p["cd"][0, i])))
+    assert W == pytest.approx(63.96697566502531, abs=1e-8)
+    assert W * np.sin(phi) / 5.0 - 1.0 == pytest.approx(2.2845512476210943, abs=1e-8)
+    assert 1.0 - W * np.cos(phi) / (p["omega"][0] * r) == pytest.approx(0.05024950801920044,
+                                                                          abs=1e-8)
+    # Shifting the pitch by alpha0 restores the uncambered V = 5 m/s case (same published T, Q).
+    p["theta"] = p["theta"] + np.deg2rad(-3.0)
+    p.run_model()
+    np.testing.assert_allclose(p["thrust"], THRUST[-1], rtol=0, atol=4e-3)
+    np.testing.assert_allclose(p["torque"], TORQUE[-1], rtol=0, atol=4e-3)

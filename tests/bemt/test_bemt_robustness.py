@@ -99,6 +99,9 @@ def test_no_bracket_raises_analysis_error_naming_node_and_station():
     ("rho", 0.0, "rho"),
     ("mu", -1e-5, "mu"),
     ("c0", np.nan, "c0"),
+    ("radii", np.nan, "radii"),
+    ("Rtip", np.inf, "Rtip"),
+    ("Rhub", np.nan, "Rhub"),
 ])
 def test_bad_inputs_raise_analysis_error_naming_the_variable(name, value, expect):
     p = x57_problem(with_mesh=False)
@@ -208,3 +211,15 @@ def test_chandrupatla_on_closed_form_roots():
     x, ok = kernels.chandrupatla(g, xa, xb, g(xa), g(xb), xtol=1e-14)
     assert ok.all()
     np.testing.assert_allclose(x, 2.0 ** (1.0 / 3.0), atol=1e-13)
+
+
+def test_chandrupatla_does_not_report_a_root_where_f_is_not_finite():
+    """A NaN hole around the root (e.g. a broken airfoil table) is a failure, not a root."""
+    def f(x):
+        hole = (np.arange(x.size) == 0) & (np.abs(x - 0.5) < 0.01)
+        return np.where(hole, np.nan, x - np.array([0.5, 0.25]))
+
+    xa, xb = np.zeros(2), np.ones(2)
+    x, ok = kernels.chandrupatla(f, xa, xb, f(xa), f(xb))
+    assert not ok[0]
+    assert ok[1] and x[1] == pytest.approx(0.25, abs=1e-12)

@@ -34,6 +34,38 @@ def validate_options(options, section=True):
                              f"evaluate(alpha, Re, Mach) method; got {af!r}")
 
 
+def section_kwargs(options):
+    """The section-physics options as keyword arguments of the kernels and components."""
+    return dict(num_blades=options["num_blades"], airfoil=options["airfoil"],
+                tip_loss=options["tip_loss"], hub_loss=options["hub_loss"])
+
+
+def loss_dependent_inputs(options, names):
+    """``names`` without ``Rhub``/``Rtip`` when their loss is off (they then enter nowhere)."""
+    off = {"Rhub": not options["hub_loss"], "Rtip": not options["tip_loss"]}
+    return tuple(k for k in names if not off.get(k, False))
+
+
+def add_station_inputs(comp, num_nodes, num_radial):
+    """Declare the geometry and operating-point inputs shared by the section components.
+
+    ``radii``, ``chord`` [m], ``theta`` [rad] of shape (num_nodes, num_radial); ``Rhub``,
+    ``Rtip`` [m], ``v`` [m/s], ``omega`` [rad/s], ``rho`` [kg/m**3], ``mu`` [Pa*s], ``c0`` [m/s]
+    of shape (num_nodes,). Defaults are an X-57-like blade in cruise.
+    """
+    n, nr = num_nodes, num_radial
+    comp.add_input("radii", val=np.linspace(0.2, 0.7, nr) * np.ones((n, 1)), units="m")
+    comp.add_input("chord", val=0.1 * np.ones((n, nr)), units="m")
+    comp.add_input("theta", val=0.5 * np.ones((n, nr)), units="rad")
+    comp.add_input("Rhub", val=0.15 * np.ones(n), units="m")
+    comp.add_input("Rtip", val=0.75 * np.ones(n), units="m")
+    comp.add_input("v", val=50.0 * np.ones(n), units="m/s")
+    comp.add_input("omega", val=200.0 * np.ones(n), units="rad/s")
+    comp.add_input("rho", val=1.225 * np.ones(n), units="kg/m**3")
+    comp.add_input("mu", val=1.81e-5 * np.ones(n), units="Pa*s")
+    comp.add_input("c0", val=340.0 * np.ones(n), units="m/s")
+
+
 def station_sparsity(num_nodes, num_radial):
     """(rows, cols) of d(station quantity)/d(station input) and /d(per-node input)."""
     size = num_nodes * num_radial

@@ -2,7 +2,8 @@
 
 import openmdao.api as om
 
-from propnoise.bemt._common import declare_section_options, declare_size_options, validate_options
+from propnoise.bemt._common import (declare_section_options, declare_size_options,
+                                    section_kwargs, validate_options)
 from propnoise.bemt.inflow_comp import InflowComp
 from propnoise.bemt.loads_comp import LoadsComp
 from propnoise.bemt.power_efficiency_comp import PowerEfficiencyComp
@@ -72,8 +73,7 @@ class BEMTGroup(om.Group):
         validate_options(self.options)
         opt = self.options
         size = dict(num_nodes=opt["num_nodes"], num_radial=opt["num_radial"])
-        section = dict(num_blades=opt["num_blades"], airfoil=opt["airfoil"],
-                       tip_loss=opt["tip_loss"], hub_loss=opt["hub_loss"])
+        section = section_kwargs(opt)
         self.add_subsystem("inflow", InflowComp(**size, **section,
                                                 num_bracket_points=opt["num_bracket_points"],
                                                 xtol=opt["xtol"]),

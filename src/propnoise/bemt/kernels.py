@@ -140,13 +140,15 @@ def prandtl_loss(phi, r, Rhub, Rtip, num_blades, tip_loss=True, hub_loss=True):
 # Section state
 # ---------------------------------------------------------------------------------------------
 def _airfoil(airfoil, alpha, Re, Mach):
-    """Section cl, cd from the airfoil protocol, as duals when the inputs are duals."""
+    """Section cl, cd from the airfoil protocol, as duals when any input is a dual."""
     av, rv, mv = d.value(alpha), d.value(Re), d.value(Mach)
     coef = airfoil.evaluate(av, rv, mv)
-    if not isinstance(alpha, d.Dual):
+    if not any(isinstance(x, d.Dual) for x in (alpha, Re, Mach)):
         return coef.cl, coef.cd
-    gcl = alpha.g * coef.dcl_dalpha
-    gcd = alpha.g * coef.dcd_dalpha
+    gcl, gcd = 0.0, 0.0
+    if isinstance(alpha, d.Dual):
+        gcl = alpha.g * coef.dcl_dalpha
+        gcd = alpha.g * coef.dcd_dalpha
     # Re and Mach are constants when only phi/theta are seeded.
     if isinstance(Re, d.Dual):
         gcl = gcl + Re.g * coef.dcl_dRe
@@ -375,6 +377,8 @@ def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
     x : ndarray (m,)
         Best root estimates.
     converged : bool ndarray (m,)
+        False where the bracket did not shrink to ``xtol`` within ``maxiter`` or where ``f``
+        returned a non-finite value inside it (the estimate is then not a root).
     """
     eps = np.finfo(float).eps
     # a: newest point, b: other end of the bracket, c: previous point.
@@ -384,6 +388,8 @@ def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         x = np.where(np.abs(fa_) < np.abs(fb_), a, b)
         done = (fa_ == 0.0) | (fb_ == 0.0)
+        # A non-finite f inside the bracket stops that bracket without a root.
+        failed = np.zeros(done.shape, dtype=bool)
         x = np.where(fa_ == 0.0, a, np.where(fb_ == 0.0, b, x))
         # First step: false position (cheap and usually much better than bisection).
         t = np.clip(fa_ / (fa_ - fb_), 0.1, 0.9)
@@ -419,9 +425,11 @@ def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
             # the bracket.
             step = np.abs(xt - c_new)
             small = (step < 1e-3) & (np.abs(fm) * step < xtol * np.abs(ft - fc_new))
-            finished = (tl > 0.5) | (fm == 0.0) | small | ~np.isfinite(ft)
+            nonfinite = ~np.isfinite(ft)
+            finished = (tl > 0.5) | (fm == 0.0) | small | nonfinite
             if any_done:
                 keep = ~done
+                failed = failed | (keep & nonfinite)
                 a, b, c = np.where(keep, xt, a), np.where(keep, b_new, b), np.where(keep, c_new, c)
                 fa_, fb_ = np.where(keep, ft, fa_), np.where(keep, fb_new, fb_)
                 fc, x = np.where(keep, fc_new, fc), np.where(keep, xm, x)
@@ -429,7 +437,8 @@ def chandrupatla(f, xa, xb, fa, fb, xtol=1e-12, maxiter=100):
             else:
                 a, b, c, fa_, fb_, fc, x = xt, b_new, c_new, ft, fb_new, fc_new, xm
                 done = finished
-    converged = done & np.isfinite(x)
+                failed = nonfinite
+    converged = done & ~failed & np.isfinite(x)
     return x, converged
 
 

@@ -4,8 +4,10 @@ import numpy as np
 import openmdao.api as om
 
 from propnoise.bemt import _dual as d
-from propnoise.bemt._common import (broadcast_inputs, declare_section_options,
-                                    declare_size_options, station_sparsity, validate_options)
+from propnoise.bemt._common import (add_station_inputs, broadcast_inputs,
+                                    declare_section_options, declare_size_options,
+                                    loss_dependent_inputs, section_kwargs, station_sparsity,
+                                    validate_options)
 from propnoise.bemt.kernels import blade_loads, check_station_inputs
 from propnoise.errors import check_finite
 
@@ -54,21 +56,9 @@ class LoadsComp(om.ExplicitComponent):
         validate_options(self.options)
         n, nr = self.options["num_nodes"], self.options["num_radial"]
         self._shape = (n, nr)
-        self._section_opts = dict(num_blades=self.options["num_blades"],
-                                  airfoil=self.options["airfoil"],
-                                  tip_loss=self.options["tip_loss"],
-                                  hub_loss=self.options["hub_loss"])
+        self._section_opts = section_kwargs(self.options)
         self.add_input("phi", val=0.3 * np.ones((n, nr)), units="rad")
-        self.add_input("radii", val=np.linspace(0.2, 0.7, nr) * np.ones((n, 1)), units="m")
-        self.add_input("chord", val=0.1 * np.ones((n, nr)), units="m")
-        self.add_input("theta", val=0.5 * np.ones((n, nr)), units="rad")
-        self.add_input("Rhub", val=0.15 * np.ones(n), units="m")
-        self.add_input("Rtip", val=0.75 * np.ones(n), units="m")
-        self.add_input("v", val=50.0 * np.ones(n), units="m/s")
-        self.add_input("omega", val=200.0 * np.ones(n), units="rad/s")
-        self.add_input("rho", val=1.225 * np.ones(n), units="kg/m**3")
-        self.add_input("mu", val=1.81e-5 * np.ones(n), units="Pa*s")
-        self.add_input("c0", val=340.0 * np.ones(n), units="m/s")
+        add_station_inputs(self, n, nr)
         self.add_output("alpha", val=np.zeros((n, nr)), units="rad")
         self.add_output("cl", val=np.zeros((n, nr)))
         self.add_output("cd", val=np.zeros((n, nr)))
@@ -78,10 +68,7 @@ class LoadsComp(om.ExplicitComponent):
         diag, node_cols = station_sparsity(n, nr)
         self.declare_partials("alpha", "theta", rows=diag, cols=diag, val=1.0)
         self.declare_partials("alpha", "phi", rows=diag, cols=diag, val=-1.0)
-        # Rhub/Rtip enter only through the loss factors.
-        self._seeds = STATION + tuple(
-            k for k in NODE if not ((k == "Rhub" and not self.options["hub_loss"])
-                                    or (k == "Rtip" and not self.options["tip_loss"])))
+        self._seeds = STATION + loss_dependent_inputs(self.options, NODE)
         self._fill = []
         for out in ("cl", "cd", "Np", "Tp"):
             wrt = COEF_INPUTS if out in ("cl", "cd") else self._seeds
