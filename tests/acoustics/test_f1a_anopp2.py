@@ -7,10 +7,12 @@ Evaluated at ANOPP2's own reception times; thickness and loading compared separa
 With the files' element lengths ``dr_m`` (the blade spans Rhub..Rtip; midpoint rule) our
 thickness amplitude is uniformly ~0.68% above ANOPP2's at low speed (0.24% at 2200 rpm) and
 loading 0.01-0.2%. The offset is ANOPP2's quadrature along the lifting line, not the physics:
-ANOPP2 integrates Lambda and the loads per unit span with the trapezoidal rule over the
-element centres, which shortens the two end elements (the hub element, with the blade's
-largest section, by 37%). ``test_anopp2_quadrature_explains_the_thickness_offset`` evaluates
-our kernels with those lengths and agrees an order of magnitude more closely.
+the files are reproduced when Lambda and the loads per unit span are integrated with the
+trapezoidal rule over the element centres (the nodes ANOPP2 was given), which shortens the two
+end elements (the hub element, with the blade's largest section, by 37%; the hub element
+alone accounts for the 0.68%). A constant factor such as the density cannot explain a gain
+that falls with speed. ``test_anopp2_quadrature_explains_the_thickness_offset`` evaluates our
+kernels with those lengths and agrees an order of magnitude more closely.
 """
 
 import numpy as np
