@@ -54,11 +54,15 @@ def main():
     power = prob.get_val("power", units="kW")[0]
     efficiency = prob.get_val("efficiency")[0]
     tip_mach = np.hypot(SPEED, OMEGA * 0.5 * DIAMETER) / prob.get_val("c0", units="m/s")[0]
+    # Froude's actuator-disk efficiency for this thrust: the bound no real propeller exceeds.
+    rho = prob.get_val("rho", units="kg/m**3")[0]
+    disk_loading = thrust / (0.5 * rho * SPEED**2 * np.pi * (0.5 * DIAMETER) ** 2)
+    ideal = 2.0 / (1.0 + np.sqrt(1.0 + disk_loading))
     print("X-57 cruise propeller, starting blade (BEMT, MH117, ISA at 10 m)")
     print(f"  thrust      {thrust:10.2f} N")
     print(f"  torque      {torque:10.2f} N*m")
     print(f"  power       {power:10.3f} kW")
-    print(f"  efficiency  {efficiency:10.4f}")
+    print(f"  efficiency  {efficiency:10.4f}   (actuator-disk ideal {ideal:.4f})")
     print(f"  tip Mach    {tip_mach:10.4f}")
     print("\n  r [m]   theta [deg]  phi [deg]  alpha [deg]    cl       cd      Np [N/m]  Tp [N/m]")
     rows = zip(prob.get_val("radii", units="m")[0], prob.get_val("theta", units="deg")[0],

@@ -1,10 +1,12 @@
 """BEMTGroup against CCBlade.jl's published analytic propeller case.
 
 The reference numbers are from CCBlade.jl's test suite (A. Ning, byuflowlab/CCBlade.jl,
-"propeller" test), which compares against an independent iterative blade-element script
-(aerodynamics4students.com): D = 1.6 m, B = 2, 11 stations from r = 0.08 to 0.8 m, chord
-0.10 m, theta = atan(1 / (2 pi r)) (1 m pitch), cl = 6.2 alpha, cd = 0.008 - 0.003 cl + 0.01 cl^2,
-2100 rpm, rho = 1.225 kg/m^3, no tip or hub loss, rectangular sums with dr = 0.072 m.
+"propeller" test). Thrust and torque at 1-5 m/s are those of an independent iterative
+blade-element spreadsheet (aerodynamics4students.com); CT, CQ and efficiency at 20 m/s are
+CCBlade.jl's own published results. The case: D = 1.6 m, B = 2, 11 stations from r = 0.08
+to 0.8 m, chord 0.10 m, theta = atan(1 / (2 pi r)) (1 m pitch), cl = 6.2 alpha,
+cd = 0.008 - 0.003 cl + 0.01 cl^2, 2100 rpm, rho = 1.225 kg/m^3, no tip or hub loss,
+rectangular sums with dr = 0.072 m.
 
 The same suite also publishes CCBlade.jl's own solution of a cambered variant (alpha0 = -3 deg,
 V = 5 m/s) to 1e-8: another implementation of Ning's method, against which the propeller-
