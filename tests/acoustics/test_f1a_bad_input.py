@@ -83,3 +83,10 @@ def test_nan_input_raises():
     prob.set_val("Np", np.nan)
     with pytest.raises(InputRangeError, match="'Np' must be finite"):
         prob.run_model()
+
+
+def test_missing_area_coefficient_is_an_error_not_a_silent_zero():
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("f1a", F1AGroup(num_radial=NR, num_times=16))
+    with pytest.raises(RuntimeError, match="area_coefficient"):
+        prob.setup()

@@ -60,7 +60,10 @@ class F1AGroup(om.Group):
         self.options.declare("num_observers", default=1, types=int)
         self.options.declare("num_times", default=64, types=int)
         self.options.declare("observer_motion", default="with_hub", values=OBSERVER_MOTIONS)
-        self.options.declare("area_coefficient", default=0.0, types=(int, float))
+        # Required: a silent default of 0 would drop the thickness noise without a word.
+        self.options.declare("area_coefficient", types=(int, float),
+                             desc="section area / chord**2 (e.g. airfoil.area_coefficient; "
+                                  "0 turns thickness noise off)")
         self.options.declare("num_harmonics", default=None, allow_none=True)
 
     def setup(self):
