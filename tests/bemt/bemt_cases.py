@@ -4,7 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from propnoise.airfoils import AnalyticAirfoil
-from propnoise.bemt import BEMTGroup, MeshComp
+from propnoise.bemt import BEMTGroup, MeshComp, kernels
 
 #: An airfoil with lift-curve slope, camber, quadratic drag polar, Re scaling and
 #: compressibility, so every derivative path (alpha, Re, Mach) is exercised.
@@ -38,3 +38,21 @@ def x57_problem(num_nodes=1, num_radial=15, airfoil=AIRFOIL, with_mesh=True, mod
     for k in ("v", "omega", "rho", "mu", "c0"):
         p[k] = X57[k]
     return p
+
+
+def ideal_efficiency(thrust, v, rho, Rtip):
+    """Froude's actuator-disk efficiency 2 / (1 + sqrt(1 + T / (rho V^2 A / 2))), A = pi Rtip^2."""
+    return 2.0 / (1.0 + np.sqrt(1.0 + thrust / (0.5 * rho * v**2 * np.pi * Rtip**2)))
+
+
+def relative_speed_from_loads(Np, Tp, cl, cd, rho, chord):
+    """Relative speed at the blade from the force magnitude alone:
+    ``W^2 = 2 |(Np, Tp)| / (rho c |(cl, cd)|)``."""
+    return np.sqrt(2.0 * np.hypot(Np, Tp) / (rho * chord * np.hypot(cl, cd)))
+
+
+def residual_at_solution(p, airfoil, num_blades=3):
+    """Ning's residual (plain kernel) evaluated at a solved problem's ``phi``."""
+    vals = {k: p[k] for k in ("radii", "chord", "theta")}
+    vals.update({k: p[k][:, None] for k in ("Rhub", "Rtip", "v", "omega", "rho", "mu", "c0")})
+    return kernels.bemt_residual(p["phi"], **vals, num_blades=num_blades, airfoil=airfoil)

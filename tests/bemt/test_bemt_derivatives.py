@@ -146,7 +146,7 @@ def test_reverse_and_forward_modes_agree():
 
 @pytest.mark.parametrize("names", [("v",), ("omega", "c0"), ("chord", "mu")])
 def test_loads_gradients_with_a_subset_of_seeds(names):
-    """Seeding only inputs that act through Re/Mach (not alpha) still carries the airfoil slopes."""
+    """Seeding only inputs acting through Re/Mach (not alpha) still carries the airfoil slopes."""
     rng = np.random.default_rng(7)
     m = 6
     vals = _station_values(rng.uniform(0.3, 1.0, m), rng, m)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
 
-from bemt_cases import x57_problem
+from bemt_cases import ideal_efficiency, x57_problem
 
 airfoils = pytest.importorskip("propnoise.airfoils")
 if not hasattr(airfoils, "load_airfoil"):
@@ -21,7 +21,7 @@ def test_x57_with_mh117_partials_totals_and_ideal_bound(mh117):
     p["v"] = [77.2, 50.0]
     p.run_model()
     T, V = p["thrust"], p["v"]
-    ideal = 2.0 / (1.0 + np.sqrt(1.0 + T / (0.5 * p["rho"] * V**2 * np.pi * p["Rtip"] ** 2)))
+    ideal = ideal_efficiency(T, V, p["rho"], p["Rtip"])
     assert np.all(T > 0) and np.all(p["efficiency"] > 0) and np.all(p["efficiency"] < ideal)
     assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
     data = p.check_totals(of=["thrust", "torque", "efficiency"],

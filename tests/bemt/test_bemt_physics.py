@@ -5,7 +5,8 @@ import pytest
 
 from propnoise.airfoils import AnalyticAirfoil
 from propnoise.bemt import kernels
-from bemt_cases import AIRFOIL, X57, x57_problem
+from bemt_cases import (AIRFOIL, X57, ideal_efficiency, relative_speed_from_loads,
+                        residual_at_solution, x57_problem)
 
 
 def test_solution_satisfies_blade_element_and_momentum_balances():
@@ -24,18 +25,13 @@ def test_solution_satisfies_blade_element_and_momentum_balances():
         r, c, phi = p["radii"], p["chord"], p["phi"]
         Np, Tp, cl, cd = p["Np"], p["Tp"], p["cl"], p["cd"]
         rho = p["rho"][:, None]
-        W2 = 2 * np.hypot(Np, Tp) / (rho * c * np.hypot(cl, cd))
-        W = np.sqrt(W2)
+        W = relative_speed_from_loads(Np, Tp, cl, cd, rho, c)
         u, w = W * np.sin(phi), W * np.cos(phi)
         F = kernels.prandtl_loss(phi, r, p["Rhub"][:, None], p["Rtip"][:, None], 3, tip, hub)
         V = p["v"][:, None]
         Vy = p["omega"][:, None] * r
         np.testing.assert_allclose(3 * Np, 4 * np.pi * r * rho * F * u * (u - V), rtol=1e-9)
         np.testing.assert_allclose(3 * Tp, 4 * np.pi * r * rho * F * u * (Vy - w), rtol=1e-9)
-
-
-def _ideal_efficiency(T, V, rho, R):
-    return 2.0 / (1.0 + np.sqrt(1.0 + T / (0.5 * rho * V**2 * np.pi * R**2)))
 
 
 def test_efficiency_below_actuator_disk_ideal():
@@ -50,7 +46,7 @@ def test_efficiency_below_actuator_disk_ideal():
     p["theta"] = X57["theta_hub"] + (X57["theta_tip"] - X57["theta_hub"]) * frac + offset
     p.run_model()
     T, eta = p["thrust"], p["efficiency"]
-    ideal = _ideal_efficiency(T, p["v"], p["rho"], p["Rtip"])
+    ideal = ideal_efficiency(T, p["v"], p["rho"], p["Rtip"])
     thrusting = T > 0
     assert thrusting.sum() > 20
     assert np.all(eta[thrusting] < ideal[thrusting])
@@ -158,10 +154,7 @@ def test_residual_is_zero_and_root_is_in_first_quadrant():
     p.run_model()
     phi = p["phi"]
     assert np.all((phi > 0) & (phi < np.pi / 2))
-    vals = {k: p[k] for k in ("radii", "chord", "theta")}
-    vals.update({k: p[k][:, None] for k in ("Rhub", "Rtip", "v", "omega", "rho", "mu", "c0")})
-    R = kernels.bemt_residual(phi, **vals, num_blades=3, airfoil=AIRFOIL)
-    assert np.max(np.abs(R)) < 1e-11
+    assert np.max(np.abs(residual_at_solution(p, AIRFOIL))) < 1e-11
     # alpha = theta - phi and positive power absorbed at cruise.
     np.testing.assert_allclose(p["alpha"], p["theta"] - phi, rtol=0, atol=1e-15)
     assert p["power"][0] == pytest.approx(p["torque"][0] * X57["omega"], rel=1e-14)
@@ -197,7 +190,8 @@ def _windmilling_stations():
     radii = np.array([0.2205, 0.5185, 0.33, 0.45, 0.6062, 0.2203, 0.6318, 0.6078])
     node = lambda x: np.full(radii.size, x)  # noqa: E731 - each station is its own node
     return dict(radii=radii[:, None],
-                chord=np.array([0.2823, 0.3819, 0.25, 0.3, 0.1222, 0.0582, 0.2847, 0.0653])[:, None],
+                chord=np.array([0.2823, 0.3819, 0.25, 0.3, 0.1222, 0.0582, 0.2847,
+                                0.0653])[:, None],
                 theta=np.array([-0.3678, -1.3401, -0.45, -0.6, -0.0398, -0.3777, 0.12,
                                -1.2724])[:, None],
                 Rhub=node(0.15), Rtip=node(0.75),
@@ -220,8 +214,7 @@ def test_windmill_solutions_follow_momentum_then_buhls_empirical_curve():
     args = {k: (val if val.ndim == 2 else val[:, None]) for k, val in st.items()}
     loads = kernels.blade_loads(phi, **args, **opts)
     r, c, rho, V = args["radii"], args["chord"], args["rho"], args["v"]
-    W = np.sqrt(2 * np.hypot(loads["Np"], loads["Tp"])
-                / (rho * c * np.hypot(loads["cl"], loads["cd"])))
+    W = relative_speed_from_loads(loads["Np"], loads["Tp"], loads["cl"], loads["cd"], rho, c)
     a = (1.0 - W * np.sin(phi) / V)[:, 0]
     F = kernels.prandtl_loss(phi, r, args["Rhub"], args["Rtip"], 3)[:, 0]
     ct_local = (-3 * loads["Np"] / (rho * V**2 * np.pi * r))[:, 0]

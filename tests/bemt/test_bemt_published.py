@@ -19,6 +19,7 @@ import pytest
 
 from propnoise.airfoils import AnalyticAirfoil
 from propnoise.bemt import BEMTGroup
+from bemt_cases import relative_speed_from_loads
 
 SPEEDS = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
 THRUST = np.array([1045.361193, 1025.630300, 1005.234467, 984.163367, 962.407924])  # N
@@ -89,11 +90,11 @@ def test_cambered_case_matches_ccblade_jl_station_by_station():
                     alpha=0.23369406105568025, cl=1.773534419416163, cd=0.03413364011028978)
     for name, ref in expected.items():
         assert p[name][0, i] == pytest.approx(ref, abs=1e-8), name
-    # Induction factors and relative speed, recovered from the outputs alone:
-    # W^2 = 2 |(Np, Tp)| / (rho c |(cl, cd)|), a = W sin(phi) / V - 1, a' = 1 - W cos(phi) / (Omega r).
+    # Relative speed and induction factors recovered from the outputs alone:
+    # a = W sin(phi) / V - 1, a' = 1 - W cos(phi) / (Omega r).
     phi, r = p["phi"][0, i], p["radii"][0, i]
-    W = np.sqrt(2 * np.hypot(p["Np"][0, i], p["Tp"][0, i])
-                / (1.225 * 0.10 * np.hypot(p["cl"][0, i], p["cd"][0, i])))
+    W = relative_speed_from_loads(p["Np"][0, i], p["Tp"][0, i], p["cl"][0, i], p["cd"][0, i],
+                                  1.225, 0.10)
     assert W == pytest.approx(63.96697566502531, abs=1e-8)
     assert W * np.sin(phi) / 5.0 - 1.0 == pytest.approx(2.2845512476210943, abs=1e-8)
     assert 1.0 - W * np.cos(phi) / (p["omega"][0] * r) == pytest.approx(0.05024950801920044,

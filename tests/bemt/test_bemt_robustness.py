@@ -9,7 +9,7 @@ from propnoise.airfoils.protocol import AirfoilCoefficients
 from propnoise.bemt import (BEMTConvergenceError, BEMTGroup, InflowComp, MeshComp,
                             ThrustTorqueComp, kernels)
 from propnoise.errors import InputRangeError
-from bemt_cases import AIRFOIL, X57, x57_problem
+from bemt_cases import AIRFOIL, X57, ideal_efficiency, residual_at_solution, x57_problem
 
 STALLING = AnalyticAirfoil(cl_alpha=5.8, alpha0=np.deg2rad(-2.0), cd0=0.009, cd1=-0.002,
                            cd2=0.05, re_ref=5e5, prandtl_glauert=False)
@@ -44,15 +44,10 @@ def test_random_designs_converge_or_raise_the_documented_error():
         converged += 1
         for name in ("phi", "alpha", "cl", "cd", "Np", "Tp", "thrust", "torque", "power"):
             assert np.all(np.isfinite(p[name])), name
-        vals = {k: p[k] for k in ("radii", "chord", "theta")}
-        vals.update({k: p[k][:, None] for k in ("Rhub", "Rtip", "v", "omega", "rho", "mu",
-                                                "c0")})
-        R = kernels.bemt_residual(p["phi"], **vals, num_blades=3, airfoil=STALLING)
-        assert np.max(np.abs(R)) < 1e-9
+        assert np.max(np.abs(residual_at_solution(p, STALLING))) < 1e-9
         if p["v"][0] > 0 and p["thrust"][0] > 0 and p["torque"][0] > 0:
-            T, V = p["thrust"][0], p["v"][0]
-            ideal = 2.0 / (1.0 + np.sqrt(1.0 + T / (0.5 * p["rho"][0] * V**2 * np.pi * Rtip**2)))
-            assert p["efficiency"][0] < ideal
+            ideal = ideal_efficiency(p["thrust"], p["v"], p["rho"], p["Rtip"])
+            assert p["efficiency"][0] < ideal[0]
     assert converged + errors == 150
     assert converged >= 140
 
