@@ -83,6 +83,16 @@ def test_no_bracket_raises_analysis_error_naming_node_and_station():
         assert name in msg
 
 
+def test_supersonic_section_error_names_node_and_station():
+    """The airfoil rejects Mach >= 1; the error's index is (node, station), not a grid index."""
+    p = x57_problem(num_nodes=2)
+    p["omega"] = [236.0, 500.0]
+    r = X57["Rhub"] + (X57["Rtip"] - X57["Rhub"]) * (np.arange(15) + 0.5) / 15
+    first = int(np.argmax(np.hypot(X57["v"], 500.0 * r) / X57["c0"] >= 1.0))
+    with pytest.raises(InputRangeError, match=rf"Mach.*index \(1, {first}\).*node, station"):
+        p.run_model()
+
+
 @pytest.mark.parametrize("name,value,expect", [
     ("chord", 0.0, "chord"),
     ("chord", -0.1, "chord"),

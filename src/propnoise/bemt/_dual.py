@@ -5,7 +5,9 @@ arrays they return values only, which is what the bracketing solver needs; calle
 :class:`Dual` inputs they also return exact first derivatives with respect to every seeded
 input, which is what ``linearize``/``compute_partials`` need. A dual's gradient ``g`` has a
 leading axis, one slice per seeded variable, followed by the value's shape; numpy broadcasting
-does the rest. Only the handful of operations the kernels use are implemented.
+does the rest, provided no operand has more dimensions than the dual's value (the components
+seed arrays that all have the station shape). Only the handful of operations the kernels use
+are implemented.
 """
 
 import numpy as np

@@ -446,6 +446,29 @@ def _subset(const, idx):
     return {k: (None if val is None else val[idx]) for k, val in const.items()}
 
 
+def _quiet_residual(const, airfoil):
+    """The residual as a function of phi alone, without warnings for trial points."""
+    def resid(x):
+        with np.errstate(all="ignore"):
+            return residual_from_constants(x, const, airfoil)
+    return resid
+
+
+def _raise_with_station_index(err, airfoil, const, shape, where):
+    """Re-raise an airfoil range error so that its index is (node, station).
+
+    During bracketing the airfoil sees (grid point, station) arrays, so its index would be
+    meaningless to the user. Re and Mach do not depend on phi: re-evaluating at the stations'
+    own shape (alpha = theta) reproduces a Re/Mach error with the right index.
+    """
+    try:
+        airfoil.evaluate(const["theta"].reshape(shape), const["Re"].reshape(shape),
+                         const["Mach"].reshape(shape))
+    except InputRangeError as station_err:
+        raise InputRangeError(f"{where}: {station_err} (index = (node, station))") from err
+    raise err
+
+
 def solve_inflow(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_blades, airfoil,
                  tip_loss=True, hub_loss=True, num_bracket_points=20, xtol=1e-12, maxiter=100,
                  where="BEMT"):
@@ -481,30 +504,25 @@ def solve_inflow(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0, *, num_
 
     phi = np.empty(m)
     unresolved = np.arange(m)
-    for start, stop in QUADRANTS:
-        sub = const if unresolved.size == m else _subset(const, unresolved)
-
-        def resid(x, sub=sub):
-            with np.errstate(all="ignore"):
-                return residual_from_constants(x, sub, airfoil)
-
-        found, xa, xb, fa, fb = first_bracket(resid, start, stop, num_bracket_points)
-        if not np.any(found):
-            continue
-        if not found.all():
-            sub = _subset(sub, found)
-
-            def resid(x, sub=sub):
-                with np.errstate(all="ignore"):
-                    return residual_from_constants(x, sub, airfoil)
-
-            xa, xb, fa, fb = xa[found], xb[found], fa[found], fb[found]
-        root, ok = chandrupatla(resid, xa, xb, fa, fb, xtol=xtol, maxiter=maxiter)
-        sel = unresolved[found]
-        phi[sel[ok]] = root[ok]
-        unresolved = np.setdiff1d(unresolved, sel[ok], assume_unique=True)
-        if unresolved.size == 0:
-            break
+    try:
+        for start, stop in QUADRANTS:
+            sub = const if unresolved.size == m else _subset(const, unresolved)
+            found, xa, xb, fa, fb = first_bracket(_quiet_residual(sub, airfoil), start, stop,
+                                                  num_bracket_points)
+            if not np.any(found):
+                continue
+            if not found.all():
+                sub = _subset(sub, found)
+                xa, xb, fa, fb = xa[found], xb[found], fa[found], fb[found]
+            root, ok = chandrupatla(_quiet_residual(sub, airfoil), xa, xb, fa, fb, xtol=xtol,
+                                    maxiter=maxiter)
+            sel = unresolved[found]
+            phi[sel[ok]] = root[ok]
+            unresolved = np.setdiff1d(unresolved, sel[ok], assume_unique=True)
+            if unresolved.size == 0:
+                break
+    except InputRangeError as err:
+        _raise_with_station_index(err, airfoil, const, shape, where)
     if unresolved.size:
         i, j = np.unravel_index(unresolved[0], shape)
         vals = ", ".join(f"{k}={real[k][unresolved[0]]:.6g}" for k in real)
