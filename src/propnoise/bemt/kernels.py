@@ -31,6 +31,10 @@ Ning's regions carry over:
   ``R = sin(phi) / (1 - a_t) - (Vx / Vy) cos(phi) (1 + kp)``;
 * ``phi < 0`` (Ning's "propeller brake" region of the turbine frame):
   ``R = sin(phi) (1 + k) - (Vx / Vy) cos(phi) (1 + kp)``.
+  As in Ning's method, ``kp`` keeps the signed ``sin(phi)`` here, so the tangential induction
+  of this reversed-flow region is not the mirror image of the ``phi > 0`` one: in hover with
+  the pitch reversed, ``phi`` mirrors exactly but the loads do not (about 50 % more thrust
+  magnitude for the X-57 blade). Normal propeller states never reach this region.
 
 ``sin(phi) (1 - k)`` is Ning's ``sin(phi) / (1 - a)`` multiplied out, which removes the
 removable singularity at ``k = 1`` (the hover state, ``Vx = 0``). ``cos(phi) (1 + kp)`` is
