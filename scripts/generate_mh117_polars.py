@@ -23,6 +23,7 @@ Ncrit, Mach, iteration limit, the Reynolds grid, the date and the command line. 
 """
 
 import argparse
+import concurrent.futures
 import datetime
 import os
 import re
@@ -39,7 +40,9 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_COORDS = REPO / "data" / "airfoils" / "mh117.dat"
 DEFAULT_OUTPUT = REPO / "data" / "airfoils" / "mh117.polar"
-DEFAULT_RE = [1e5, 2e5, 5e5, 1e6, 1.5e6, 2e6, 3e6]
+# Dense enough in log Re that the smooth fit has data on both sides of every interval it
+# interpolates (with 7 levels, 2e5..5e5 was a 0.4-decade gap and the fit oscillated there).
+DEFAULT_RE = [1e5, 1.25e5, 1.5e5, 2e5, 3e5, 4e5, 5e5, 7e5, 1e6, 1.5e6, 2e6, 2.5e6, 3e6]
 COLUMNS = ["Re", "alpha_deg", "cl", "cd", "cdp", "cm", "xtr_top", "xtr_bot"]
 
 
@@ -96,18 +99,20 @@ def run_sweep(xfoil, xvfb, coords, re_number, alpha_end, step, args):
         proc = subprocess.Popen([xvfb, "-a", xfoil], stdin=subprocess.PIPE,
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                 cwd=tmp, start_new_session=True)
-        timed_out = False
+        stopped = ""
         try:
             out, _ = proc.communicate(cmds, timeout=args.timeout)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             out, _ = proc.communicate()
-            timed_out = True
+            stopped = f"hung and was killed after {args.timeout:g} s"
         if "SIGFPE" in out:
-            # A crash mid-sweep would silently truncate the polar: refuse instead.
-            raise RuntimeError(f"XFOIL crashed at Re = {re_number:g}:\n{out[-2000:]}")
+            # XFOIL can also die (SIGFPE) deep in stall. As with a hang, the points it had
+            # converged are in its polar file and kept; the rest of the sweep is dropped and
+            # the header says so, so the truncation is never silent.
+            stopped = "crashed (SIGFPE)"
         rows, version = read_xfoil_polar(Path(tmp) / "sweep.pol")
-        return rows, version, timed_out
+        return rows, version, stopped
 
 
 def run_one(xfoil, xvfb, coords, re_number, args):
@@ -124,7 +129,8 @@ def run_one(xfoil, xvfb, coords, re_number, args):
                                 -np.arange(args.step, -args.alpha_min + 1e-9, args.step)])
     missing = [float(a) for a in np.sort(requested)
                if not np.any(np.abs(rows[:, 0] - a) < 1e-6)]
-    timeouts = [s for s, t in (("upward", pos_to), ("downward", neg_to)) if t]
+    timeouts = [f"{s} sweep, where XFOIL {t}" for s, t in (("upward", pos_to),
+                                                           ("downward", neg_to)) if t]
     return rows, version, missing, timeouts
 
 
@@ -141,6 +147,8 @@ def main(argv=None):
     p.add_argument("--step", type=float, default=0.25)
     p.add_argument("--timeout", type=float, default=60.0,
                    help="seconds after which a hung XFOIL session is killed")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="Reynolds numbers run at once (each is an independent XFOIL session)")
     args = p.parse_args(argv)
 
     xfoil, xvfb = shutil.which("xfoil"), shutil.which("xvfb-run")
@@ -149,12 +157,13 @@ def main(argv=None):
                  "for regenerating data/airfoils/mh117.polar - propnoise itself never runs XFOIL.")
 
     blocks, versions, dropped, timed_out = [], set(), {}, {}
-    for re_number in args.re:
-        rows, version, missing, timeouts = run_one(xfoil, xvfb, args.coords.resolve(),
-                                                   re_number, args)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        results = list(pool.map(lambda r: run_one(xfoil, xvfb, args.coords.resolve(), r, args),
+                                args.re))
+    for re_number, (rows, version, missing, timeouts) in zip(args.re, results):
         if timeouts:
-            print(f"Re = {re_number:.3g}: XFOIL timed out in the {' and '.join(timeouts)} sweep;"
-                  " the points after it are dropped")
+            print(f"Re = {re_number:.3g}: XFOIL stopped early in the {' and the '.join(timeouts)};"
+                  " the points after that are dropped")
         timed_out[re_number] = timeouts
         versions.add(version)
         dropped[re_number] = missing
@@ -178,8 +187,8 @@ def main(argv=None):
         "reynolds: " + " ".join(f"{r:.6g}" for r in args.re),
         *[f"unconverged_dropped_at_Re_{r:.6g}: {len(m)} points, alpha_deg = "
           + (" ".join(f"{a:g}" for a in m) or "none")
-          + (f" (XFOIL hung and was killed after {args.timeout:g} s in the "
-             f"{' and '.join(timed_out[r])} sweep)" if timed_out[r] else "")
+          + (f" (stopped early in the {' and the '.join(timed_out[r])})"
+             if timed_out[r] else "")
           for r, m in dropped.items()],
         f"date: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}",
         f"command: {command}",

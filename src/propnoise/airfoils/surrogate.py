@@ -43,6 +43,9 @@ DEFAULT_SETTINGS = {
     "rmtb_order": 4,
     "rmtb_num_ctrl_alpha": 800,
     "periodic_pad_deg": 20.0,
+    # Fewer control points in log Re than polars (13 in mh117.polar, 1e5..3e6 at most 0.18
+    # decade apart): with polars 0.4 decade apart the fit oscillated between them
+    # (tests/airfoils/test_surrogate_between_polars.py).
     "rmtb_num_ctrl_log_re": 12,
     "rmtb_energy_weight": 1e-8,
     "rmtb_regularization_weight": 0.0,
