@@ -4,7 +4,8 @@ The first point is the unconstrained optimum; its OASPL becomes ``oaspl_ref_db``
 point constrains ``OASPL - oaspl_ref_db`` to its target (equality) and is warm-started from the
 last successful point.
 
-The problem is multimodal with the MH117 polars, so three safeguards are added:
+A section model that is not smooth in Reynolds number makes the problem multimodal, so three
+safeguards are added (with the current MH117 fit they rarely change a point):
 
 * the unconstrained point is solved from a few starting blades (the paper's first) and the
   best is kept;
@@ -408,7 +409,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     # constraint is active), so the front must not rise as the target tightens. Each point (or,
     # with repair="needed", only one that its tighter neighbour beats or that failed) is
     # re-solved from its tighter neighbour's design and the better result kept. With a
-    # multimodal airfoil model this moves points from poor local optima onto a better branch.
+    # multimodal section model this moves points from poor local optima onto a better branch.
     if repair:
         points = data["points"]
         for k in range(len(points) - 2, 0, -1):

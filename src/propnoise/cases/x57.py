@@ -110,9 +110,9 @@ def initial_design(num_radial=NUM_RADIAL):
 
 
 #: Extra starting blades (chord m, twist at hub and tip, deg) tried for the unconstrained
-#: optimum after the paper's own. With the MH117 polars (XFOIL, whose drag is not monotonic in
-#: Reynolds number because of laminar separation bubbles) the problem has several local optima;
-#: the paper's start alone lands 0.1% (case 1) to 1% (case 2) below the best of these.
+#: optimum after the paper's own. A section model whose coefficients are not smooth in Reynolds
+#: number makes the problem multimodal (an earlier MH117 fit that oscillated between its XFOIL
+#: polars put the paper's start 10 points of efficiency below the best of these in case 2).
 EXTRA_REFERENCE_STARTS = ((0.05, 65.0, 25.0), (0.05, 70.0, 20.0), (0.08, 70.0, 20.0))
 
 
