@@ -1,0 +1,34 @@
+"""The README's snippet for using PropellerNoiseGroup in a larger model must keep working."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _snippet():
+    if not README.is_file():
+        pytest.skip(f"README.md not found at {README}")
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## Using `PropellerNoiseGroup` in a larger model", 1)
+    assert len(section) == 2, "README lost its PropellerNoiseGroup section"
+    blocks = re.findall(r"```python\n(.*?)```", section[1], flags=re.S)
+    assert blocks, "README's PropellerNoiseGroup section has no python snippet"
+    return blocks[0]
+
+
+def test_readme_snippet_runs_and_its_model_is_physical(capsys):
+    namespace = {}
+    exec(compile(_snippet(), str(README), "exec"), namespace)
+    prob = namespace["prob"]
+    thrust = prob.get_val("prop.thrust", units="N")
+    efficiency = prob.get_val("prop.efficiency")
+    oaspl = prob.get_val("prop.oaspl")
+    assert np.all(thrust > 0) and np.all((efficiency > 0) & (efficiency < 1))
+    assert np.all((oaspl > 40) & (oaspl < 150))  # a 100 kW-class propeller 10 m away
+    jac = namespace["J"]["prop.oaspl", "prop.chord"]
+    assert np.all(np.isfinite(jac)) and np.any(jac != 0)
+    assert "thrust" in capsys.readouterr().out
