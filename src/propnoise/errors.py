@@ -20,51 +20,56 @@ def _first_bad(mask):
     return tuple(int(i) for i in idx)
 
 
+def _where_in_array(idx, axes):
+    """``index (0, 3)``, or ``node 0, station 3`` when the axes are named."""
+    if axes and len(axes) == len(idx):
+        return ", ".join(f"{name} {i}" for name, i in zip(axes, idx))
+    return f"index {idx}"
+
+
 def _fmt(where):
     return f"{where}: " if where else ""
 
 
-def check_finite(name, value, where=""):
-    """Raise :class:`InputRangeError` if any entry of ``value`` is NaN or infinite."""
+def check_finite(name, value, where="", axes=None):
+    """Raise :class:`InputRangeError` if any entry of ``value`` is NaN or infinite.
+
+    ``axes`` optionally names the array's axes (e.g. ``("node", "station")``) for the message.
+    """
     value = np.real(np.asarray(value))
     bad = ~np.isfinite(value)
     if np.any(bad):
         idx = _first_bad(bad) if value.ndim else ()
         v = value[idx] if value.ndim else value
         raise InputRangeError(
-            f"{_fmt(where)}'{name}' must be finite; got {v} at index {idx} "
+            f"{_fmt(where)}'{name}' must be finite; got {v} at {_where_in_array(idx, axes)} "
             f"({int(bad.sum())} non-finite entries)"
         )
 
 
 def check_bound(name, value, lower=None, upper=None, lower_inclusive=False,
-                upper_inclusive=False, units="", where=""):
+                upper_inclusive=False, units="", where="", axes=None):
     """Check ``lower < value < upper`` (or ``<=`` where inclusive) and finiteness.
 
     Raises :class:`InputRangeError` naming the variable, the bound, the offending value and
-    its index.
+    its index (by axis name where ``axes`` names them, e.g. ``("node", "station")``).
     """
-    check_finite(name, value, where)
+    check_finite(name, value, where, axes)
     value = np.real(np.asarray(value))
-    u = f" {units}" if units else ""
+    checks = []
     if lower is not None:
-        bad = value < lower if lower_inclusive else value <= lower
-        if np.any(bad):
-            idx = _first_bad(bad) if value.ndim else ()
-            v = value[idx] if value.ndim else value
-            op = ">=" if lower_inclusive else ">"
-            raise InputRangeError(
-                f"{_fmt(where)}'{name}' must be {op} {lower}{u}; got {v}{u} at index {idx}"
-            )
+        checks.append((value < lower if lower_inclusive else value <= lower,
+                       ">=" if lower_inclusive else ">", lower))
     if upper is not None:
-        bad = value > upper if upper_inclusive else value >= upper
+        checks.append((value > upper if upper_inclusive else value >= upper,
+                       "<=" if upper_inclusive else "<", upper))
+    u = f" {units}" if units else ""
+    for bad, op, bound in checks:
         if np.any(bad):
             idx = _first_bad(bad) if value.ndim else ()
             v = value[idx] if value.ndim else value
-            op = "<=" if upper_inclusive else "<"
-            raise InputRangeError(
-                f"{_fmt(where)}'{name}' must be {op} {upper}{u}; got {v}{u} at index {idx}"
-            )
+            raise InputRangeError(f"{_fmt(where)}'{name}' must be {op} {bound}{u}; got {v}{u} "
+                                  f"at {_where_in_array(idx, axes)}")
 
 
 def check_positive_option(name, value):

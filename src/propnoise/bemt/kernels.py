@@ -292,16 +292,17 @@ def check_station_inputs(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0,
     """
     if _inputs_ok(radii, chord, theta, Rhub, Rtip, v, omega, rho, mu, c0):
         return
-    check_finite("theta", theta, where)
-    check_bound("chord", chord, lower=0.0, units="m", where=where)
-    check_bound("Rhub", Rhub, lower=0.0, units="m", where=where)
-    check_finite("Rtip", Rtip, where)
-    check_finite("radii", radii, where)
-    check_bound("v", v, lower=0.0, lower_inclusive=True, units="m/s", where=where)
-    check_bound("omega", omega, lower=0.0, units="rad/s", where=where)
-    check_bound("rho", rho, lower=0.0, units="kg/m**3", where=where)
-    check_bound("mu", mu, lower=0.0, units="Pa*s", where=where)
-    check_bound("c0", c0, lower=0.0, units="m/s", where=where)
+    station, node = ("node", "station"), ("node",)
+    check_finite("theta", theta, where, station)
+    check_bound("chord", chord, lower=0.0, units="m", where=where, axes=station)
+    check_bound("Rhub", Rhub, lower=0.0, units="m", where=where, axes=node)
+    check_finite("Rtip", Rtip, where, node)
+    check_finite("radii", radii, where, station)
+    check_bound("v", v, lower=0.0, lower_inclusive=True, units="m/s", where=where, axes=node)
+    check_bound("omega", omega, lower=0.0, units="rad/s", where=where, axes=node)
+    check_bound("rho", rho, lower=0.0, units="kg/m**3", where=where, axes=node)
+    check_bound("mu", mu, lower=0.0, units="Pa*s", where=where, axes=node)
+    check_bound("c0", c0, lower=0.0, units="m/s", where=where, axes=node)
     hub, tip = np.real(Rhub), np.real(Rtip)
     bad = hub >= tip
     if np.any(bad):
