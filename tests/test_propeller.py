@@ -103,29 +103,37 @@ def _x57_group_problem(num_nodes=1, num_times=32, omega=(236.0,), diameter=(1.5,
     return prob
 
 
-def test_coupled_totals_match_finite_differences():
+COUPLED_OF = ("efficiency", "thrust", "oaspl")
+COUPLED_WRT = ("chord", "theta", "diameter", "omega")
+
+
+def _assert_coupled_totals_match_fd(prob, tol):
+    """Reverse-mode totals of efficiency, thrust and OASPL vs. central differences, every pair.
+
+    Each (of, wrt) pair is asserted on its own: ``assert_check_totals`` of OpenMDAO 3.45 only
+    compares the first pair of the dict it is given (its loop over the pairs ends in a
+    ``break``), so a wrong derivative of any later pair would pass unseen.
+    """
     from openmdao.utils.assert_utils import assert_check_totals
 
-    prob = _x57_group_problem()
-    data = prob.check_totals(of=["efficiency", "thrust", "oaspl"],
-                             wrt=["chord", "theta", "diameter", "omega"],
-                             method="fd", form="central", step=1e-6, step_calc="rel_avg",
-                             out_stream=None)
-    assert_check_totals(data, atol=1e-6, rtol=1e-6)
+    data = prob.check_totals(of=list(COUPLED_OF), wrt=list(COUPLED_WRT), method="fd",
+                             form="central", step=1e-6, step_calc="rel_avg", out_stream=None)
+    assert set(data) == {(o, w) for o in COUPLED_OF for w in COUPLED_WRT}
+    for key, pair in data.items():
+        assert np.any(pair["J_fd"] != 0), key  # every response depends on every variable
+        assert_check_totals({key: pair}, atol=tol, rtol=tol)
+
+
+def test_coupled_totals_match_finite_differences():
+    _assert_coupled_totals_match_fd(_x57_group_problem(), tol=1e-6)
 
 
 def test_coupled_totals_with_mh117_match_finite_differences():
     """The examples' airfoil (XFOIL polars + smooth surrogate) through the whole model."""
-    from openmdao.utils.assert_utils import assert_check_totals
-
     from propnoise.airfoils import load_airfoil
 
     prob = _x57_group_problem(omega=(200.0,), diameter=(2.0,), airfoil=load_airfoil("mh117"))
-    data = prob.check_totals(of=["efficiency", "thrust", "oaspl"],
-                             wrt=["chord", "theta", "diameter", "omega"],
-                             method="fd", form="central", step=1e-6, step_calc="rel_avg",
-                             out_stream=None)
-    assert_check_totals(data, atol=1e-5, rtol=1e-5)
+    _assert_coupled_totals_match_fd(prob, tol=1e-5)
 
 
 def test_coupled_model_matches_actuator_disk_bound_and_vectorizes():
