@@ -1,53 +1,20 @@
-"""Tests of the coupled PropellerNoiseGroup and its two small geometric components."""
+"""Tests of the coupled PropellerNoiseGroup (its two small components: test_rotor_radii_comp.py,
+test_tip_mach_comp.py)."""
 
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
+from openmdao.utils.assert_utils import assert_near_equal
 
 from propnoise.airfoils import AnalyticAirfoil
-from propnoise.propeller import RotorRadiiComp, TipMachComp, tip_helical_mach
 
 
-def _single_comp_problem(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("comp", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
-    return prob
+def test_small_components_are_still_importable_from_propeller():
+    from propnoise import propeller, rotor_radii_comp, tip_mach_comp
 
-
-def test_rotor_radii_partials_and_values():
-    prob = _single_comp_problem(RotorRadiiComp(num_nodes=3), diameter=[1.5, 2.25, 3.0],
-                                hub_diameter=[0.3, 0.3, 0.45])
-    assert_near_equal(prob.get_val("Rtip"), [0.75, 1.125, 1.5], 1e-15)
-    assert_near_equal(prob.get_val("Rhub"), [0.15, 0.15, 0.225], 1e-15)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12,
-                          rtol=1e-12)
-
-
-def test_tip_mach_partials_and_value():
-    prob = _single_comp_problem(TipMachComp(num_nodes=2), v=[77.2, 0.0], omega=[236.0, 300.0],
-                                Rtip=[0.75, 1.0], c0=[340.26, 340.0])
-    # Helical tip speed by hand: sqrt(77.2^2 + 177^2) = 193.10 m/s.
-    assert_near_equal(prob.get_val("tip_mach"),
-                      [np.hypot(77.2, 236.0 * 0.75) / 340.26, 300.0 / 340.0], 1e-12)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-10,
-                          rtol=1e-10)
-
-
-def test_tip_mach_kernel_matches_finite_difference():
-    args = np.array([77.2, 236.0, 0.75, 340.0])
-    _, *grads = tip_helical_mach(*args)
-    h = 1e-6
-    for i, g in enumerate(grads):
-        up, dn = args.copy(), args.copy()
-        up[i] += h * args[i]
-        dn[i] -= h * args[i]
-        fd = (tip_helical_mach(*up)[0] - tip_helical_mach(*dn)[0]) / (2 * h * args[i])
-        assert g == pytest.approx(fd, rel=1e-7)
+    assert propeller.RotorRadiiComp is rotor_radii_comp.RotorRadiiComp
+    assert propeller.TipMachComp is tip_mach_comp.TipMachComp
+    assert propeller.tip_helical_mach is tip_mach_comp.tip_helical_mach
 
 
 def test_options_are_checked():
@@ -61,6 +28,16 @@ def test_options_are_checked():
     prob.model.add_subsystem("p", PropellerNoiseGroup(airfoil=None))
     with pytest.raises(ValueError, match="airfoil"):
         prob.setup()
+    for name, value in (("num_nodes", 0), ("num_radial", 0), ("num_blades", -1),
+                        ("num_observers", 0), ("num_times", 0), ("area_coefficient", -0.1)):
+        prob = om.Problem(reports=False)
+        prob.model.add_subsystem("p", PropellerNoiseGroup(airfoil=AnalyticAirfoil(),
+                                                          **{"area_coefficient": 0.07,
+                                                             name: value}))
+        with pytest.raises(ValueError, match=f"'{name}'"):
+            prob.setup()
+    with pytest.raises(ValueError, match="'observer_motion'"):
+        PropellerNoiseGroup(airfoil=AnalyticAirfoil(), observer_motion="fixed")
 
 
 # ----------------------------------------------------------------------------------------

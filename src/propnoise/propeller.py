@@ -1,9 +1,10 @@
 """The coupled propeller model: atmosphere, blade mesh, BEMT and compact-F1A tonal noise.
 
 :class:`PropellerNoiseGroup` is the group to add to a larger model (an aircraft, a mission,
-a trade study). It owns no physics of its own beyond two tiny geometric components defined
-here (the diameter-to-radii conversion and the tip helical Mach number); everything else is
-delegated to :mod:`propnoise.atmosphere`, :mod:`propnoise.bemt` and :mod:`propnoise.acoustics`.
+a trade study). It owns no physics of its own beyond two tiny geometric components
+(:mod:`propnoise.rotor_radii_comp`, the diameter-to-radii conversion, and
+:mod:`propnoise.tip_mach_comp`, the tip helical Mach number); everything else is delegated
+to :mod:`propnoise.atmosphere`, :mod:`propnoise.bemt` and :mod:`propnoise.acoustics`.
 
 Data flow (one operating point per node)::
 
@@ -18,123 +19,11 @@ import numpy as np
 import openmdao.api as om
 
 from propnoise.errors import check_positive_option
+# Re-exported: they were defined here before getting their own modules.
+from propnoise.rotor_radii_comp import RotorRadiiComp
+from propnoise.tip_mach_comp import TipMachComp, tip_helical_mach
 
-
-class RotorRadiiComp(om.ExplicitComponent):
-    """Hub and tip radius from the rotor and hub diameters.
-
-    The rotor is parameterised by its *diameter* (so it can be a design variable) and its
-    *hub diameter* as a separate input. Keeping the hub an independent input, instead of a fixed
-    hub-to-tip ratio, reflects how a propeller is installed: the spinner/hub is sized by the
-    motor and nacelle, not by the blade length (the X-57 cruise propeller keeps a 0.3 m hub
-    whatever the blade). A user who prefers a fixed ratio connects ``hub_diameter`` to
-    ``ratio * diameter`` upstream.
-
-    Options
-    -------
-    num_nodes : int
-        Number of operating points.
-
-    Inputs
-    ------
-    diameter : (num_nodes,) m
-        Rotor (tip) diameter.
-    hub_diameter : (num_nodes,) m
-        Hub diameter, where the blade begins.
-
-    Outputs
-    -------
-    Rhub : (num_nodes,) m
-        Hub radius.
-    Rtip : (num_nodes,) m
-        Tip radius.
-    """
-
-    def initialize(self):
-        self.options.declare("num_nodes", default=1, types=int)
-
-    def setup(self):
-        nn = self.options["num_nodes"]
-        check_positive_option("num_nodes", nn)
-        self.add_input("diameter", val=np.full(nn, 1.5), units="m")
-        self.add_input("hub_diameter", val=np.full(nn, 0.3), units="m")
-        self.add_output("Rhub", val=np.full(nn, 0.15), units="m")
-        self.add_output("Rtip", val=np.full(nn, 0.75), units="m")
-        ar = np.arange(nn)
-        # The map is linear: constant partials, declared once here.
-        self.declare_partials("Rtip", "diameter", rows=ar, cols=ar, val=0.5)
-        self.declare_partials("Rhub", "hub_diameter", rows=ar, cols=ar, val=0.5)
-
-    def compute(self, inputs, outputs):
-        outputs["Rtip"] = 0.5 * inputs["diameter"]
-        outputs["Rhub"] = 0.5 * inputs["hub_diameter"]
-
-
-def tip_helical_mach(v, omega, Rtip, c0):
-    """Helical Mach number of the blade tip, ``sqrt(v**2 + (omega*Rtip)**2) / c0``.
-
-    Returns the Mach number and its partial derivatives with respect to each argument
-    (all arrays of the broadcast shape).
-    """
-    w = np.sqrt(v**2 + (omega * Rtip) ** 2)
-    mach = w / c0
-    dm_dv = v / (w * c0)
-    dm_domega = omega * Rtip**2 / (w * c0)
-    dm_dRtip = omega**2 * Rtip / (w * c0)
-    dm_dc0 = -mach / c0
-    return mach, dm_dv, dm_domega, dm_dRtip, dm_dc0
-
-
-class TipMachComp(om.ExplicitComponent):
-    """Tip helical Mach number (kept below about 0.9 when rotation rate is a design variable).
-
-    Options
-    -------
-    num_nodes : int
-        Number of operating points.
-
-    Inputs
-    ------
-    v : (num_nodes,) m/s
-        Flight speed along the rotation axis.
-    omega : (num_nodes,) rad/s
-        Rotation rate.
-    Rtip : (num_nodes,) m
-        Tip radius.
-    c0 : (num_nodes,) m/s
-        Speed of sound.
-
-    Outputs
-    -------
-    tip_mach : (num_nodes,)
-        ``sqrt(v**2 + (omega*Rtip)**2) / c0`` (induced velocities neglected).
-    """
-
-    def initialize(self):
-        self.options.declare("num_nodes", default=1, types=int)
-
-    def setup(self):
-        nn = self.options["num_nodes"]
-        check_positive_option("num_nodes", nn)
-        self.add_input("v", val=np.zeros(nn), units="m/s")
-        self.add_input("omega", val=np.ones(nn), units="rad/s")
-        self.add_input("Rtip", val=np.ones(nn), units="m")
-        self.add_input("c0", val=np.full(nn, 340.0), units="m/s")
-        self.add_output("tip_mach", val=np.zeros(nn))
-        ar = np.arange(nn)
-        self.declare_partials("tip_mach", ["v", "omega", "Rtip", "c0"], rows=ar, cols=ar)
-
-    def compute(self, inputs, outputs):
-        outputs["tip_mach"] = tip_helical_mach(inputs["v"], inputs["omega"], inputs["Rtip"],
-                                               inputs["c0"])[0]
-
-    def compute_partials(self, inputs, partials):
-        _, dv, domega, dR, dc0 = tip_helical_mach(inputs["v"], inputs["omega"], inputs["Rtip"],
-                                                  inputs["c0"])
-        partials["tip_mach", "v"] = dv
-        partials["tip_mach", "omega"] = domega
-        partials["tip_mach", "Rtip"] = dR
-        partials["tip_mach", "c0"] = dc0
+__all__ = ["PropellerNoiseGroup", "RotorRadiiComp", "TipMachComp", "tip_helical_mach"]
 
 
 class PropellerNoiseGroup(om.Group):
@@ -225,7 +114,8 @@ class PropellerNoiseGroup(om.Group):
                              desc="blade section area / chord**2; None uses airfoil.area_coefficient")
         self.options.declare("num_observers", default=1, types=int)
         self.options.declare("num_times", default=64, types=int)
-        self.options.declare("observer_motion", default="with_hub", types=str)
+        self.options.declare("observer_motion", default="with_hub",
+                             values=("with_hub", "stationary"))
 
     def setup(self):
         opt = self.options
