@@ -1,14 +1,10 @@
 """X-57 cruise propeller, optimization case 1 of the paper: efficiency versus sideline OASPL.
 
-Case 1: chord and twist only, fixed D = 1.5 m and 236 rad/s; 0 to -1 dB in 11 points.
+Case 1: chord and twist only, fixed D = 1.5 m and 236 rad/s; 0 to -1 dB in 11 points, written to
+results/x57_case1/. Both examples are the sweep of :mod:`propnoise.cases.sweep` (its docstring
+describes the warm starts, results.json and --resume); ``--help`` lists the flags.
 
-The first point is the unconstrained optimum (its OASPL is the reference); every later point
-is warm-started from the previous one. Results go to results/x57_case1/results.json (rewritten
-after every point; --resume continues a killed sweep), one SqliteRecorder file per point, and
-PNG figures.
-
-    python examples/x57_case1.py [--points N] [--final-delta DB] [--output DIR]
-                                 [--optimizer SLSQP|SNOPT|IPOPT] [--resume] [--no-plots]
+    python examples/x57_case1.py [--points N] [--final-delta DB] [--output DIR] [--resume]
 """
 
 import sys

@@ -1,16 +1,11 @@
 """X-57 cruise propeller, optimization case 2 of the paper: efficiency versus sideline OASPL.
 
-Case 2: also diameter (0.75 m to --diameter-max, default 2.25 m) and rotation rate; 0 to -5 dB in 11 points.
-Run with --diameter-max 3.0 for the paper's larger-diameter variant (results/x57_case2_dmax3/),
-and --compare results/x57_case2_dmax3 to draw both fronts on one figure.
+Case 2: also diameter (0.75 m to --diameter-max, default 2.25 m) and rotation rate; 0 to -5 dB in
+11 points, written to results/x57_case2/. ``--diameter-max 3.0`` runs the paper's larger-diameter
+variant (results/x57_case2_dmax3/); ``--compare results/x57_case2`` adds both fronts on one
+figure. See examples/x57_case1.py and :mod:`propnoise.cases.sweep` for the rest.
 
-The first point is the unconstrained optimum (its OASPL is the reference); every later point
-is warm-started from the previous one. Results go to results/x57_case2/results.json (rewritten
-after every point; --resume continues a killed sweep), one SqliteRecorder file per point, and
-PNG figures.
-
-    python examples/x57_case2.py [--points N] [--final-delta DB] [--output DIR]
-                                 [--optimizer SLSQP|SNOPT|IPOPT] [--resume] [--no-plots]
+    python examples/x57_case2.py [--diameter-max M] [--compare DIR ...] [--points N] [--resume]
 """
 
 import sys

@@ -78,6 +78,10 @@ def test_missing_pyoptsparse_message():
 def test_delta_needs_reference():
     with pytest.raises(ValueError, match="oaspl_ref_db"):
         x57.make_problem(delta_oaspl_db=-0.5)
+    with pytest.raises(ValueError, match="delta_oaspl_db must be finite"):
+        x57.make_problem(delta_oaspl_db=float("nan"), oaspl_ref_db=90.0)
+    with pytest.raises(ValueError, match="diameter_max"):
+        x57.make_problem(case=2, diameter_max=0.5)
     with pytest.raises(ValueError, match="case"):
         x57.make_problem(case=3)
 
@@ -116,6 +120,14 @@ def test_resume_refuses_mismatched_targets(tmp_path):
     with pytest.raises(ValueError, match="case 1, not case 2"):
         sweep.run_sweep(2, points=3, final_delta=-1.0, output_dir=tmp_path, resume=True,
                         stream=False)
+    # run with MH117 (the default), resumed with another section model
+    sweep.write_json_atomic(tmp_path / sweep.SETTINGS_FILE,
+                            {"diameter_max": 2.25, "optimizer": "SLSQP", "airfoil": "mh117"})
+    from propnoise.airfoils import AnalyticAirfoil
+
+    with pytest.raises(ValueError, match="airfoil='mh117', now airfoil='AnalyticAirfoil'"):
+        sweep.run_sweep(1, points=3, final_delta=-1.0, output_dir=tmp_path, resume=True,
+                        stream=False, airfoil=AnalyticAirfoil(), area_coefficient=0.07)
 
 
 def test_progress_line_and_bar():
@@ -161,3 +173,36 @@ def test_make_problem_encodes_tables_1_to_3():
     assert set(case1.model.get_constraints(use_prom_ivc=True)) == {"thrust"}
     assert case1.get_val("omega", units="rad/s")[0] == 236.0
     assert case1.get_val("diameter", units="m")[0] == 1.5
+
+
+def test_scaled_design_variables_and_responses_are_order_one():
+    """What SLSQP sees: chord in 10 cm, twist in rad, omega in cruise units, -10 efficiency,
+    thrust over its target, OASPL in dB from the reference."""
+    from propnoise.airfoils import AnalyticAirfoil
+
+    prob = x57.make_problem(case=2, delta_oaspl_db=-2.0, oaspl_ref_db=90.0,
+                            airfoil=AnalyticAirfoil(), area_coefficient=0.07, num_times=16)
+    prob.run_model()
+    driver = prob.driver
+    dvs = driver.get_design_var_values(driver_scaling=True)
+    assert dvs["chord"] == pytest.approx(np.full(15, 1.0))
+    assert dvs["theta"] == pytest.approx(prob.get_val("theta", units="rad")[0])
+    assert dvs["omega"] == pytest.approx(prob.get_val("omega", units="rad/s") / 236.0)
+    for value in dvs.values():
+        assert np.all((0.1 < np.abs(value)) & (np.abs(value) < 10))
+    obj = driver.get_objective_values(driver_scaling=True)["efficiency"]
+    assert obj == pytest.approx(-10.0 * prob.get_val("efficiency"))
+    cons = driver.get_constraint_values(driver_scaling=True)
+    assert cons["thrust"] == pytest.approx(prob.get_val("thrust", units="N") / 700.0)
+    assert cons["oaspl"] == pytest.approx(prob.get_val("oaspl")[0] - 90.0)
+    assert cons["tip_mach"] == pytest.approx(prob.get_val("tip_mach"))
+    # the equality targets in scaled units: 1 (700 N) and the ΔOASPL itself
+    prob.final_setup()
+    meta = prob.model.get_constraints(use_prom_ivc=True)
+
+    def scaled_target(m):
+        ref0 = m["ref0"] or 0.0
+        return (m["equals"] - ref0) / (m["ref"] - ref0)
+
+    assert scaled_target(meta["thrust"]) == pytest.approx(1.0)
+    assert scaled_target(meta["oaspl"]) == pytest.approx(-2.0)

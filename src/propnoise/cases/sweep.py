@@ -251,6 +251,13 @@ def format_point(index, total, rec):
             f"{rec['wall_s']:6.1f} s  {status}")
 
 
+def airfoil_label(airfoil):
+    """Name of the section model in ``sweep_settings.json`` (None: the default MH117)."""
+    if airfoil is None:
+        return x57.AIRFOIL_NAME
+    return str(getattr(airfoil, "name", None) or type(airfoil).__name__)
+
+
 def _load_for_resume(out_dir, case, targets, settings):
     path = out_dir / RESULTS_FILE
     if not path.exists():
@@ -264,7 +271,7 @@ def _load_for_resume(out_dir, case, targets, settings):
     if settings_path.exists():
         with open(settings_path) as f:
             old = json.load(f)
-        for key in ("diameter_max", "optimizer"):
+        for key in ("diameter_max", "optimizer", "airfoil"):
             if key in old and old[key] != settings[key]:
                 raise ValueError(f"cannot resume {path}: it was run with {key}={old[key]!r}, "
                                  f"now {key}={settings[key]!r}")
@@ -332,7 +339,8 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
             print(text, file=stream, flush=True)
 
     settings = {"case": case, "points": points, "final_delta": final_delta,
-                "diameter_max": float(diameter_max), "optimizer": str(optimizer).upper()}
+                "diameter_max": float(diameter_max), "optimizer": str(optimizer).upper(),
+                "airfoil": airfoil_label(problem_kwargs.get("airfoil"))}
     data = _load_for_resume(out_dir, case, targets, settings) if resume else None
     if data is None:
         if resume:

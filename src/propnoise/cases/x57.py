@@ -221,6 +221,9 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
         raise ValueError(f"case must be 1 or 2; got {case!r}")
     if delta_oaspl_db is not None and oaspl_ref_db is None:
         raise ValueError("delta_oaspl_db needs oaspl_ref_db (the reference OASPL, dB)")
+    for name, value in (("delta_oaspl_db", delta_oaspl_db), ("oaspl_ref_db", oaspl_ref_db)):
+        if value is not None and not np.isfinite(float(value)):
+            raise ValueError(f"{name} must be finite; got {value!r}")
     if not DIAMETER_MIN_M < diameter_max:
         raise ValueError(f"diameter_max must be > {DIAMETER_MIN_M} m; got {diameter_max}")
     driver = _make_driver(optimizer, maxiter, tol)
