@@ -62,6 +62,8 @@ def test_unknown_optimizer_is_a_clear_error(tmp_path):
     with pytest.raises(ValueError, match="unknown optimizer"):
         sweep.run_sweep(1, points=2, output_dir=tmp_path / "x", optimizer="nope", stream=False)
     assert not (tmp_path / "x").exists()
+    assert sweep.main(["--maxiter", "0", "--output", str(tmp_path / "y")], case=1) == 2
+    assert not (tmp_path / "y").exists()
 
 
 def test_missing_pyoptsparse_message():
@@ -82,6 +84,8 @@ def test_delta_needs_reference():
         x57.make_problem(delta_oaspl_db=float("nan"), oaspl_ref_db=90.0)
     with pytest.raises(ValueError, match="diameter_max"):
         x57.make_problem(case=2, diameter_max=0.5)
+    with pytest.raises(ValueError, match="'maxiter'"):
+        x57.make_problem(maxiter=0)
     with pytest.raises(ValueError, match="case"):
         x57.make_problem(case=3)
 
@@ -139,6 +143,8 @@ def test_progress_line_and_bar():
     bar = sweep.progress_bar(3, 11, 30.0, width=11)
     assert bar.startswith("[###........] 3/11")
     assert "eta   80.0 s" in bar
+    # resumed after 2 points: 30 s for the one point done now, 8 to go
+    assert "eta  240.0 s" in sweep.progress_bar(3, 11, 30.0, done_before=2)
 
 
 def test_make_problem_encodes_tables_1_to_3():

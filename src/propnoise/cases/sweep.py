@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from propnoise.cases import x57
+from propnoise.errors import check_positive_option
 
 DEFAULTS = {1: {"points": 11, "final_delta": -1.0}, 2: {"points": 11, "final_delta": -5.0}}
 THRUST_TOL_N = 0.5
@@ -230,11 +231,16 @@ def design_from_record(rec):
             "diameter": float(rec["diameter_m"]), "omega": float(rec["omega_rad_s"])}
 
 
-def progress_bar(done, total, elapsed_s, width=30):
-    """Plain-text progress bar with elapsed time and a naive ETA."""
+def progress_bar(done, total, elapsed_s, width=30, done_before=0):
+    """Plain-text progress bar with elapsed time and a naive ETA.
+
+    ``done_before`` points were finished by an earlier (resumed) run and cost nothing of
+    ``elapsed_s``, so the ETA is the mean time of the points done in this run.
+    """
     frac = done / total if total else 1.0
     filled = int(round(width * frac))
-    eta = elapsed_s / done * (total - done) if done else float("nan")
+    done_now = done - done_before
+    eta = elapsed_s / done_now * (total - done) if done_now > 0 else float("nan")
     eta_txt = f"{eta:6.1f} s" if math.isfinite(eta) else "   ?"
     return (f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total} "
             f"elapsed {elapsed_s:6.1f} s  eta {eta_txt}")
@@ -324,6 +330,9 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         raise ValueError(f"case must be 1 or 2; got {case!r}")
     # Fail on a bad optimizer name before any work (and before touching the output folder).
     x57._make_driver(optimizer, 1, 1e-6)
+    for name in ("maxiter", "tol"):
+        if name in problem_kwargs:
+            check_positive_option(name, problem_kwargs[name])
     points = DEFAULTS[case]["points"] if points is None else int(points)
     final_delta = DEFAULTS[case]["final_delta"] if final_delta is None else float(final_delta)
     targets = sweep_targets(points, final_delta)
@@ -411,7 +420,7 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
         if rec["success"]:
             design = design_from_record(rec)
         say(format_point(k, total, rec))
-        say(progress_bar(k + 1, total, time.perf_counter() - start))
+        say(progress_bar(k + 1, total, time.perf_counter() - start, done_before=first_new))
 
     # Backward pass: a tighter target's optimum is feasible for a looser one (the OASPL
     # constraint is active), so the front must not rise as the target tightens. Each point (or,

@@ -221,6 +221,10 @@ def make_problem(case=1, delta_oaspl_db=None, oaspl_ref_db=None, optimizer="SLSQ
         raise ValueError(f"case must be 1 or 2; got {case!r}")
     if delta_oaspl_db is not None and oaspl_ref_db is None:
         raise ValueError("delta_oaspl_db needs oaspl_ref_db (the reference OASPL, dB)")
+    from propnoise.errors import check_positive_option
+
+    check_positive_option("maxiter", maxiter)
+    check_positive_option("tol", tol)
     for name, value in (("delta_oaspl_db", delta_oaspl_db), ("oaspl_ref_db", oaspl_ref_db)):
         if value is not None and not np.isfinite(float(value)):
             raise ValueError(f"{name} must be finite; got {value!r}")
