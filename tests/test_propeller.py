@@ -87,18 +87,17 @@ COUPLED_WRT = ("chord", "theta", "diameter", "omega")
 def _assert_coupled_totals_match_fd(prob, tol):
     """Reverse-mode totals of efficiency, thrust and OASPL vs. central differences, every pair.
 
-    Each (of, wrt) pair is asserted on its own: ``assert_check_totals`` of OpenMDAO 3.45 only
-    compares the first pair of the dict it is given (its loop over the pairs ends in a
-    ``break``), so a wrong derivative of any later pair would pass unseen.
+    ``assert_all_totals`` asserts each pair on its own (OpenMDAO 3.45's
+    ``assert_check_totals`` compares only the first).
     """
-    from openmdao.utils.assert_utils import assert_check_totals
+    from propnoise.testing import assert_all_totals
 
     data = prob.check_totals(of=list(COUPLED_OF), wrt=list(COUPLED_WRT), method="fd",
                              form="central", step=1e-6, step_calc="rel_avg", out_stream=None)
     assert set(data) == {(o, w) for o in COUPLED_OF for w in COUPLED_WRT}
     for key, pair in data.items():
         assert np.any(pair["J_fd"] != 0), key  # every response depends on every variable
-        assert_check_totals({key: pair}, atol=tol, rtol=tol)
+    assert_all_totals(data, atol=tol, rtol=tol)
 
 
 def test_coupled_totals_match_finite_differences():

@@ -3,7 +3,9 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import assert_check_partials
+
+from propnoise.testing import assert_all_totals
 
 from propnoise.acoustics import (AcousticPressureComp, BladeLoadsComp, F1ADipoleComp,
                                  F1AGroup, F1AMonopoleComp, LiftingLineComp, OASPLComp)
@@ -54,7 +56,7 @@ def test_oaspl_totals(observer_motion):
                              wrt=["chord", "Np", "Tp", "radii", "omega", "v", "dradii", "c0",
                                   "rho", "observer_position"],
                              method="cs", out_stream=None)
-    assert_check_totals(data, atol=1e-8, rtol=1e-7)
+    assert_all_totals(data, atol=1e-8, rtol=1e-7)
 
 
 def test_oaspl_totals_fd():
@@ -63,7 +65,7 @@ def test_oaspl_totals_fd():
     wrt = ["chord", "Np", "Tp", "radii", "omega", "v"]
     data = prob.check_totals(of=["oaspl"], wrt=wrt, method="fd", form="central", step=1e-6,
                              step_calc="rel", out_stream=None)
-    assert_check_totals(data, atol=1e-6, rtol=1e-5)
+    assert_all_totals(data, atol=1e-6, rtol=1e-5)
 
 
 @pytest.mark.parametrize("comp_cls, kwargs", [
@@ -124,4 +126,4 @@ def test_harmonic_metrics_wired_with_consistent_totals():
     assert np.all(prob.get_val("spl_harmonics").max(axis=-1) <= prob.get_val("oaspl") + 1e-9)
     data = prob.check_totals(of=["oaspl_a", "spl_harmonics"], wrt=["omega", "Np", "chord"],
                              method="cs", out_stream=None)
-    assert_check_totals(data, atol=1e-7, rtol=1e-6)
+    assert_all_totals(data, atol=1e-7, rtol=1e-6)

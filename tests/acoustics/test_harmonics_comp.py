@@ -3,7 +3,9 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import assert_check_partials
+
+from propnoise.testing import assert_all_totals
 
 from propnoise.acoustics.harmonics_comp import HarmonicsComp
 
@@ -196,7 +198,7 @@ def test_check_totals_against_finite_difference():
     prob.run_model()
     data = prob.check_totals(of=["spl_harmonics", "oaspl_a"], wrt=["p", "omega"], method="fd",
                              step=1e-7, form="central", out_stream=None)
-    assert_check_totals(data, atol=1e-5, rtol=1e-5)
+    assert_all_totals(data, atol=1e-5, rtol=1e-5)
 
 
 def test_oaspl_a_sensitivity_to_omega_sign():

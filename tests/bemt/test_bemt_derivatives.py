@@ -3,7 +3,9 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import assert_check_partials
+
+from propnoise.testing import assert_all_totals
 
 from propnoise.bemt import MeshComp, PowerEfficiencyComp, ThrustTorqueComp
 from propnoise.bemt import _dual as dual
@@ -109,7 +111,7 @@ def test_totals_match_finite_difference():
     p.run_model()
     data = p.check_totals(of=OUTPUTS, wrt=DESIGN, method="fd", form="central", step=1e-6,
                           step_calc="rel_avg", out_stream=None)
-    assert_check_totals(data, atol=1e-5, rtol=2e-6)
+    assert_all_totals(data, atol=1e-5, rtol=2e-6)
 
 
 def test_totals_match_complex_step_through_the_solver():
@@ -117,7 +119,7 @@ def test_totals_match_complex_step_through_the_solver():
     p = x57_problem(num_nodes=1, integration="trapezoid")
     p.run_model()
     data = p.check_totals(of=OUTPUTS + ["Np", "Tp"], wrt=DESIGN, method="cs", out_stream=None)
-    assert_check_totals(data, atol=1e-9, rtol=1e-9)
+    assert_all_totals(data, atol=1e-9, rtol=1e-9)
 
 
 def test_totals_with_direct_solver_match_solve_linear():

@@ -2,7 +2,9 @@
 
 import numpy as np
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import assert_check_partials
+
+from propnoise.testing import assert_all_totals
 
 from bemt_cases import ideal_efficiency, x57_problem
 
@@ -27,4 +29,4 @@ def test_x57_with_mh117_partials_totals_and_ideal_bound(mh117):
     data = p.check_totals(of=["thrust", "torque", "efficiency"],
                           wrt=["chord", "theta", "omega", "v", "Rhub", "Rtip"], method="fd",
                           form="central", step=1e-6, step_calc="rel_avg", out_stream=None)
-    assert_check_totals(data, atol=1e-5, rtol=1e-5)
+    assert_all_totals(data, atol=1e-5, rtol=1e-5)
