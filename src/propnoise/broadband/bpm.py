@@ -40,6 +40,7 @@ explicitly, so the rotor model can chain them without carrying a dual over the b
 The model is piecewise: its value jumps at the stall switch, where the derivative is one-sided.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -261,8 +262,62 @@ def _ab_curve(a, ar, root, c, derivatives):
     return val, der
 
 
-def _shape_ab(u, ratio, kind, derivatives=True):
-    """Shape ``kind`` ("A" or "B") value, d/du and d/d(ratio) at u = log10(St/St_peak).
+def _full(u, other_shape):
+    """``u`` as a C-contiguous array of its broadcast shape with ``other_shape`` (flat indices
+    of ``u`` are then flat indices of every result computed from it)."""
+    u = np.asarray(u)
+    shape = np.broadcast_shapes(u.shape, other_shape)
+    if shape != u.shape or not u.flags.c_contiguous:
+        u = np.ascontiguousarray(np.broadcast_to(u, shape))
+    return u
+
+
+def _broadcast_take(x, shape, flat):
+    """Elements ``flat`` (flat indices into ``shape``) of ``x`` broadcast to ``shape``.
+
+    Found by index arithmetic over the runs of axes along which ``x`` varies, so that a small
+    ``x`` (per element, per source) is never copied out to the full shape.
+    """
+    if np.ndim(x) == 0:
+        return x
+    x = np.asarray(x)
+    shape = tuple(shape)
+    xs = (1,) * (len(shape) - x.ndim) + x.shape
+    if xs == shape:
+        return x.ravel().take(flat)
+    n = len(shape)
+    idx = 0
+    d = 0
+    while d < n:
+        if xs[d] != shape[d]:
+            d += 1
+            continue
+        e = d
+        while e < n and xs[e] == shape[e]:
+            e += 1
+        size = math.prod(shape[d:e])
+        if size > 1:
+            part = flat // math.prod(shape[e:]) if e < n else flat
+            if d > 0:  # a leading run needs no modulo
+                part = part % size
+            idx = idx + part * math.prod(xs[e:])
+        d = e
+    return x.ravel().take(idx)
+
+
+def _horner(coefs, a):
+    """sum_i coefs[i] a^(n-i) (highest power first), in place on one new array."""
+    out = np.multiply(coefs[0], a, dtype=np.result_type(a, *coefs))
+    for c in coefs[1:-1]:
+        out += c
+        out *= a
+    out += coefs[-1]
+    return out
+
+
+def _shape_ab(u, ratio, kind, derivatives=True, scale=1.0, offset=0.0):
+    """Shape ``kind`` ("A" or "B") at u = log10(St/St_peak): ``scale`` F + ``offset``, dF/du and
+    dF/d(ratio) (``offset`` broadcasts against ``u``, e.g. a per-source exponent).
 
     F = F_min(|u|) + ratio (F_max(|u|) - F_min(|u|)) (eqs. 40, 46). Beyond the last breakpoint
     of both curves F is one cubic whose coefficients mix per source; that is evaluated
@@ -270,35 +325,42 @@ def _shape_ab(u, ratio, kind, derivatives=True):
     overwritten with the full piecewise form. Band level, plain arrays.
     """
     cmin, cmax = _AB_CURVES[kind]
+    u = _full(u, np.broadcast_shapes(np.shape(ratio), np.shape(offset)))
     if np.iscomplexobj(u):
         ar = np.abs(u.real)
         sgn = np.where(u.real < 0.0, -1.0, 1.0)
         a = u * sgn
     else:
         a = ar = np.abs(u)
-        sgn = np.sign(u)  # 0 at u = 0, where every branch's slope vanishes anyway
+        sgn = None  # d/du = -d/da where u < 0 (and 0 at u = 0 on every branch)
     cubic_min, cubic_max = np.asarray(cmin[5]), np.asarray(cmax[5])
-    k3, k2, k1, k0 = (cubic_min[i] + ratio * (cubic_max[i] - cubic_min[i]) for i in range(4))
-    val = ((k3 * a + k2) * a + k1) * a + k0
+    diff = cubic_max - cubic_min
+    # Per-source coefficients (small arrays) first, then one in-place Horner per output.
+    k3, k2, k1, k0 = (cubic_min[i] + ratio * diff[i] for i in range(4))
+    val = _horner((scale * k3, scale * k2, scale * k1, scale * k0 + offset), a)
     if derivatives:
-        der = ((3.0 * k3) * a + 2.0 * k2) * a + k1
-        d3, d2, d1, d0 = cubic_max - cubic_min
-        span = ((d3 * a + d2) * a + d1) * a + d0
-    inner = ar <= max(cmin[3][1], cmax[3][1])
-    if np.any(inner):
-        ai, ari = a[inner], ar[inner]
-        ri = np.broadcast_to(ratio, a.shape)[inner]
+        der = _horner((3.0 * k3, 2.0 * k2, k1), a)
+        span = _horner(diff, a)
+    inner = np.flatnonzero(ar <= max(cmin[3][1], cmax[3][1]))
+    if inner.size:
+        ai = a.take(inner)
+        ari = ai if ar is a else ar.take(inner)
+        ri = _broadcast_take(ratio, a.shape, inner)
         root = np.sqrt(np.where(ari < max(cmin[3][0], cmax[3][0]), cmin[0] - cmin[1] * ai * ai,
                                 1.0))
         vmin, dmin = _ab_curve(ai, ari, root, cmin, derivatives)
         vmax, dmax = _ab_curve(ai, ari, root, cmax, derivatives)
-        val[inner] = vmin + ri * (vmax - vmin)
+        val.put(inner, scale * (vmin + ri * (vmax - vmin))
+                + _broadcast_take(offset, a.shape, inner))
         if derivatives:
-            der[inner] = dmin + ri * (dmax - dmin)
-            span[inner] = vmax - vmin
+            der.put(inner, dmin + ri * (dmax - dmin))
+            span.put(inner, vmax - vmin)
     if not derivatives:
         return val, None, None
-    der *= sgn
+    if sgn is None:
+        np.negative(der, out=der, where=u < 0.0)
+    else:
+        der *= sgn
     return val, der, span
 
 
@@ -371,28 +433,34 @@ def st_peak_prime_ratio(alpha_deg):
 _G1_BREAKS = np.log10([0.5974, 0.8545, 1.17, 1.674])
 
 
-def _g1(u, derivatives=True):
-    """G1 [dB] and dG1/du at u = log10(St'/St'_peak), eq. (57) (plain arrays).
+def _g1(u, derivatives=True, scale=1.0, offset=0.0):
+    """``scale`` G1 + ``offset`` and dG1/du at u = log10(St'/St'_peak), eq. (57) (plain arrays).
 
     The two outer branches are evaluated everywhere and the bands between the outer breakpoints
     (|u| < 0.224, a few bands) overwritten with the inner ones.
     """
+    u = _full(u, np.shape(offset))
     ur = np.real(u)
-    neg = ur <= _G1_BREAKS[0]
-    val = np.where(neg, 39.8 * u, -39.8 * u) - 11.12
-    der = np.where(neg, 39.8, -39.8) if derivatives else None
-    inner = (ur > _G1_BREAKS[0]) & (ur <= _G1_BREAKS[3])
-    if np.any(inner):
-        ui, uri = u[inner], ur[inner]
-        b1, b2, b3 = uri <= _G1_BREAKS[1], uri <= _G1_BREAKS[2], uri <= _G1_BREAKS[3]
+    # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
+    # above the last (u > 0), are -39.8 |u| - 11.12.
+    sgn = np.sign(ur)
+    val = u * sgn
+    val *= -39.8 * scale
+    val = _in_place(np.add, val, -11.12 * scale + offset)
+    der = None
+    if derivatives:
+        der = sgn
+        der *= -39.8
+    inner = np.flatnonzero((ur > _G1_BREAKS[0]) & (ur <= _G1_BREAKS[3]))
+    if inner.size:
+        ui, uri = u.take(inner), ur.take(inner)
+        b1, b2 = uri <= _G1_BREAKS[1], uri <= _G1_BREAKS[2]
         mid = ~b1 & b2
         root = np.sqrt(np.where(mid, 2.484 - 506.25 * ui * ui, 1.0))
-        val = val.copy()
-        val[inner] = np.where(b1, 98.409 * ui + 2.0,
-                              np.where(b2, root - 5.076, -98.409 * ui + 2.0))
+        g_in = np.where(b1, 98.409 * ui + 2.0, np.where(b2, root - 5.076, -98.409 * ui + 2.0))
+        val.put(inner, scale * g_in + _broadcast_take(offset, u.shape, inner))
         if derivatives:
-            der = np.broadcast_to(der, u.shape).copy()
-            der[inner] = np.where(b1, 98.409, np.where(b2, -506.25 * ui / root, -98.409))
+            der.put(inner, np.where(b1, 98.409, np.where(b2, -506.25 * ui / root, -98.409)))
     return val, der
 
 
@@ -516,32 +584,33 @@ class Mechanism:
     low_directivity: object = False
 
 
-def _shape_eval(shape, u, params, derivatives=True):
-    """Band-level value, d/du and d/d(params) of a named shape (``params`` plain arrays)."""
+def _shape_eval(shape, u, params, derivatives=True, scale=1.0, offset=0.0):
+    """``scale`` S + ``offset``, dS/du and dS/d(params) of a named band shape S (``params``
+    plain arrays; ``offset`` broadcasts against ``u``)."""
     if shape in ("A", "B"):
-        v, du, dr = _shape_ab(u, params[0], shape, derivatives)
+        v, du, dr = _shape_ab(u, params[0], shape, derivatives, scale, offset)
         return v, du, (dr,)
     if shape == "A|B":  # per source: A (stall) or B; mask in params[2]
-        va, da, dra = _shape_ab(u, params[0], "A", derivatives)
-        vb, db, drb = _shape_ab(u, params[1], "B", derivatives)
+        va, da, dra = _shape_ab(u, params[0], "A", derivatives, scale, offset)
+        vb, db, drb = _shape_ab(u, params[1], "B", derivatives, scale, offset)
         st = params[2]
         if not derivatives:
             return np.where(st, va, vb), None, ()
         return (np.where(st, va, vb), np.where(st, da, db),
                 (np.where(st, dra, 0.0), np.where(st, 0.0, drb)))
     if shape == "G1":
-        v, du = _g1(u, derivatives)
+        v, du = _g1(u, derivatives, scale, offset)
         return v, du, ()
     if shape == "G5":
         psi_w = params[8]
         v14, d14, p14 = _g5_shape(u, *params[0:4])
         v0, d0, p0 = _g5_shape(u, *params[4:8])
         w14 = 0.0714 * psi_w
-        return (v0 + w14 * (v14 - v0), d0 + w14 * (d14 - d0),
+        return (scale * (v0 + w14 * (v14 - v0)) + offset, d0 + w14 * (d14 - d0),
                 tuple(w14 * p for p in p14) + (None,)
                 + tuple((1.0 - w14) * p for p in p0) + (None,))
     if shape == "tip":
-        return -30.5 * u * u, -61.0 * u, ()
+        return (-30.5 * scale) * u * u + offset, -61.0 * u, ()
     raise ValueError(shape)
 
 
@@ -640,35 +709,47 @@ def tip_mechanism(U, alpha_tip_deg, chord, c0, amp_h, tip="round", log_doppler=0
                      o.log10(u_max / ell) - 0.3 + log_doppler, "tip", (), on)  # eqs. (61), (62)
 
 
+def _in_place(ufunc, a, b):
+    """ufunc(a, b), written into ``a`` (a fresh array owned by the caller) when it fits."""
+    if (isinstance(a, np.ndarray) and a.flags.writeable
+            and np.broadcast_shapes(a.shape, np.shape(b)) == a.shape
+            and np.can_cast(np.result_type(a, b), a.dtype)):
+        return ufunc(a, b, out=a)
+    return ufunc(a, b)
+
+
 def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
-                      with_derivatives=False):
+                      with_derivatives=False, log_scale=0.0):
     """Mean-square pressure [Pa^2] of one mechanism in the bands at log10 f.
 
     ``log_f`` broadcasts against the per-source arrays with a trailing band axis. ``amp_h``,
     ``amp_l`` (directivity over r_e^2) and ``log_doppler`` (log10 f_obs / f_src) are plain
     arrays multiplying the mechanism's level and shifting its frequency; leave them at their
-    defaults when the mechanism already includes them.
+    defaults when the mechanism already includes them. ``log_scale`` (plain, per source) is the
+    natural log of a further factor of the mean square (the rotor's time weight).
 
     With ``with_derivatives`` returns ``(ms, ms_su, param_terms)`` with ms_su = ms dS/du and
     param_terms pairs (ms dS/d param, param dual): with k = ln(10)/10,
     d ms = k ms d level - k ms_su (d log_peak + d log_doppler) + k sum (ms dS/dp) d p, and
-    ms is d ms / d ln(amp).
+    ms is d ms / d ln(amp) and d ms / d log_scale.
     """
     plain = [o.value(p) if isinstance(p, o.Dual) else p for p in mech.params]
     u = log_f - (o.value(mech.log_peak) + log_doppler)
-    s, s_u, s_p = _shape_eval(mech.shape, u, plain, with_derivatives)
     amp = np.where(mech.low_directivity, amp_l, amp_h) if np.any(mech.low_directivity) else amp_h
-    # Everything per source first (level, amplitude), one exponential per band.
+    # Everything per source first (level, amplitude, on/off): the shape returns the exponent
+    # k S + per_source, and one exponential per band follows.
     with np.errstate(divide="ignore"):
-        per_source = LEVEL_TO_LN * o.value(mech.level) + np.log((P_REF * P_REF) * amp)
-    ms = np.exp(LEVEL_TO_LN * s + per_source)
+        per_source = (LEVEL_TO_LN * o.value(mech.level) + np.log((P_REF * P_REF) * amp)
+                      + log_scale)
     if not (isinstance(mech.on, bool) and mech.on):
-        ms = np.where(mech.on, ms, 0.0)
+        per_source = np.where(mech.on, per_source, -np.inf)
+    ms, s_u, s_p = _shape_eval(mech.shape, u, plain, with_derivatives, LEVEL_TO_LN, per_source)
+    ms = np.exp(ms, out=ms) if isinstance(ms, np.ndarray) and ms.flags.writeable else np.exp(ms)
     if not with_derivatives:
         return ms
     terms = [(ms * coef, p) for coef, p in zip(s_p, mech.params)
              if coef is not None and isinstance(p, o.Dual)]
-    return ms, ms * s_u, terms
+    return ms, _in_place(np.multiply, s_u, ms), terms
 
 
 def level_db(ms):

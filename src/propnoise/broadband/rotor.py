@@ -186,6 +186,144 @@ def observer_geometry(g, num_blades, num_azimuths, observer_motion):
                 weight=weight)
 
 
+def _lin(*terms):
+    """Sum of coefficient x gradient terms; a gradient is a dict seed slot -> array."""
+    out = {}
+    for coef, grad in terms:
+        for k, g in grad.items():
+            t = coef * g
+            out[k] = out[k] + t if k in out else t
+    return out
+
+
+def _stack(grad, shape, ng, dtype):
+    """A gradient dict as one array (ng,) + shape."""
+    out = np.zeros((ng,) + tuple(shape), dtype=dtype)
+    for k, g in grad.items():
+        out[k] += g
+    return out
+
+
+def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
+    """Values of :func:`observer_geometry` and the per-source gradients the band stage needs.
+
+    ``g`` holds plain :data:`GEOMETRY_SEEDS` arrays. Returns ``(geo, grads)``: ``geo`` as from
+    :func:`observer_geometry`; ``grads`` three arrays (len(GEOMETRY_SEEDS),) + source shape, the
+    gradients of ln(amp_h) + ln(weight), ln(amp_l) + ln(weight) and log10(Doppler factor)
+    (0 where an amplitude vanishes: its sources radiate nothing).
+
+    Hand-derived forward mode over the same formulas (each intermediate's gradient is a dict
+    of the seeds it depends on, so the early ones carry two or three seeds, not nine):
+
+    * with_hub: sigma solves F = A sigma^2 - 2 v dx sigma - |d|^2 = 0 (A = c0^2 - v^2), so
+      d sigma = (rx d dx + dy d dy + dz d dz + sigma rx d v - c0 sigma^2 d c0) / Q with
+      Q = A sigma - v dx; rx = dx + v sigma, dist = c0 sigma. stationary: rx = x_o - v tau,
+      tau = 2 pi j / (N Omega), dist = |(rx, dy, dz)|.
+    * ln D = ln(1 - m_o) - ln(1 - m_s), m_s = (v rx + Omega r r_psi) / (c0 dist),
+      m_o = v rx / (c0 dist) (with_hub; 0 when stationary).
+    * ln amp_h = ln(1 - C) + ln sin^2 Phi - ln(1 + M C) - 2 ln(1 + 0.2 M C) - 2 ln dist,
+      ln amp_l = ln(1 - C^2) + ln sin^2 Phi - 4 ln(1 + M C) - 2 ln dist, C = cos theta_e.
+    * ln w = -ln D - ln sum_j (1 / D_j), so d ln w = -d ln D + sum_j w_j d ln D_j.
+    """
+    B, N = num_blades, num_azimuths
+    slot = {name: i for i, name in enumerate(GEOMETRY_SEEDS)}
+    k = np.arange(B).reshape(1, 1, B, 1, 1, 1)
+    j = np.arange(N).reshape(1, 1, 1, N, 1, 1)
+    psi = 2.0 * np.pi * (j / N + k / B)
+    cp, sp = np.cos(psi), np.sin(psi)
+    r, omega, v, c0 = g["radii"], g["omega"], g["v"], g["c0"]
+    ox, oy, oz = g["observer_x"], g["observer_y"], g["observer_z"]
+    e = {name: {slot[name]: 1.0} for name in GEOMETRY_SEEDS}
+    dy = oy - r * cp
+    dz = oz - r * sp
+    g_dy = {slot["observer_y"]: 1.0, slot["radii"]: -cp}
+    g_dz = {slot["observer_z"]: 1.0, slot["radii"]: -sp}
+    if observer_motion == "with_hub":
+        dx = ox + 0.0 * dy
+        a = c0 * c0 - v * v
+        d2 = dx * dx + dy * dy + dz * dz
+        root = np.sqrt(v * v * dx * dx + a * d2)
+        sigma = (v * dx + root) / a
+        rx = dx + v * sigma
+        dist = c0 * sigma
+        inv_q = 1.0 / root
+        g_sigma = _lin((rx * inv_q, e["observer_x"]), (dy * inv_q, g_dy), (dz * inv_q, g_dz),
+                       (sigma * rx * inv_q, e["v"]), (-c0 * sigma * sigma * inv_q, e["c0"]))
+        g_rx = _lin((1.0, e["observer_x"]), (v, g_sigma), (sigma, e["v"]))
+        g_dist = _lin((c0, g_sigma), (sigma, e["c0"]))
+    else:
+        tau = (2.0 * np.pi / N) * j / omega
+        rx = ox - v * tau
+        dist = np.sqrt(rx * rx + dy * dy + dz * dz)
+        g_rx = _lin((1.0, e["observer_x"]), (-tau, e["v"]), (v * tau / omega, e["omega"]))
+        inv_d = 1.0 / dist
+        g_dist = _lin((rx * inv_d, g_rx), (dy * inv_d, g_dy), (dz * inv_d, g_dz))
+    r_r = dy * cp + dz * sp
+    r_p = -dy * sp + dz * cp
+    g_rr = _lin((cp, g_dy), (sp, g_dz))
+    g_rp = _lin((-sp, g_dy), (cp, g_dz))
+    # Doppler factor.
+    kd = c0 * dist
+    inv_kd = 1.0 / kd
+    g_kd = _lin((dist, e["c0"]), (c0, g_dist))
+    m_s = (v * rx + omega * r * r_p) * inv_kd
+    g_ms = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (r * r_p * inv_kd, e["omega"]),
+                (omega * r_p * inv_kd, e["radii"]), (omega * r * inv_kd, g_rp),
+                (-m_s * inv_kd, g_kd))
+    if observer_motion == "with_hub":
+        m_o = v * rx * inv_kd
+        g_mo = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (-m_o * inv_kd, g_kd))
+        doppler = (1.0 - m_o) / (1.0 - m_s)
+        g_lnd = _lin((-1.0 / (1.0 - m_o), g_mo), (1.0 / (1.0 - m_s), g_ms))
+    else:
+        doppler = 1.0 / (1.0 - m_s)
+        g_lnd = _lin((1.0 / (1.0 - m_s), g_ms))
+    # Directivity in the section frame.
+    ct, st = np.cos(g["theta"]), np.sin(g["theta"])
+    r_xe = -(ct * r_p + st * rx)
+    r_ze = -st * r_p + ct * rx
+    g_rxe = _lin((-ct, g_rp), (-st, g_rx), (-r_ze, e["theta"]))
+    g_rze = _lin((-st, g_rp), (ct, g_rx), (r_xe, e["theta"]))
+    inv_dist = 1.0 / dist
+    cos_te = r_xe * inv_dist
+    g_c = _lin((inv_dist, g_rxe), (-cos_te * inv_dist, g_dist))
+    hyp = r_r * r_r + r_ze * r_ze
+    sin2_phi = r_ze * r_ze / hyp
+    M = g["U"] / c0
+    conv = 1.0 + M * cos_te
+    gfac = 1.0 + 0.2 * M * cos_te
+    d_h = (1.0 - cos_te) * sin2_phi / (conv * gfac ** 2)
+    conv2 = conv * conv
+    d_l = (1.0 - cos_te * cos_te) * sin2_phi / (conv2 * conv2)
+    inv_r2 = inv_dist * inv_dist
+    amp_h, amp_l = d_h * inv_r2, d_l * inv_r2
+    inv_doppler = 1.0 / doppler
+    weight = inv_doppler / _sum_stations(inv_doppler)
+    geo = dict(amp_h=amp_h, amp_l=amp_l, log_doppler=np.log10(doppler), weight=weight)
+
+    shape = np.broadcast_shapes(np.shape(amp_h), np.shape(weight))
+    ng = len(GEOMETRY_SEEDS)
+    dtype = np.result_type(amp_h, weight, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # d ln sin^2 Phi (finite where sin^2 Phi > 0, which the masks below require).
+        g_s2 = _lin((2.0 * r_r * r_r / (r_ze * hyp), g_rze), (-2.0 * r_r / hyp, g_rr))
+        g_m = {slot["U"]: 1.0 / c0, slot["c0"]: -M / c0}
+        common = _lin((1.0, g_s2), (-2.0 * inv_dist, g_dist))
+        g_lnh = _lin((1.0, common),
+                     (-1.0 / (1.0 - cos_te) - M / conv - 0.4 * M / gfac, g_c),
+                     (-cos_te / conv - 0.4 * cos_te / gfac, g_m))
+        g_lnl = _lin((1.0, common), (-2.0 * cos_te / (1.0 - cos_te * cos_te) - 4.0 * M / conv,
+                                     g_c), (-4.0 * cos_te / conv, g_m))
+    lnd = _stack(g_lnd, shape, ng, dtype)
+    ln_w = (weight * lnd).sum(axis=4, keepdims=True) - lnd  # station axis of the stack
+    grads = []
+    for g_amp, amp in ((g_lnh, amp_h), (g_lnl, amp_l)):
+        on = np.real(amp) > 0.0
+        grads.append(np.where(on, _stack(g_amp, shape, ng, dtype), 0.0) + ln_w)
+    grads.append(lnd / np.log(10.0))
+    return geo, grads
+
+
 def _seeded(values, names):
     """Duals of ``values[name]`` with one seed slot per name (gradient (len(names),) + shape)."""
     out = dict(values)
@@ -195,14 +333,6 @@ def _seeded(values, names):
         grad[slot] = 1.0
         out[name] = o.Dual(val, grad)
     return out
-
-
-def _per_amp(ms, amp):
-    """ms / amp (the derivative of a level proportional to amp), 0 where amp = 0."""
-    if np.isscalar(ms):
-        return ms
-    safe = np.real(amp) > 0.0
-    return np.where(safe, ms / np.where(safe, amp, 1.0), 0.0)
 
 
 def _layout(inputs, seeded=False):
@@ -292,15 +422,17 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     sec = section_flow(x, zero_lift_alpha)
     geo_in = {name: o.value(x[name]) for name in ("radii", "omega", "v", "c0") + OBSERVER_INPUTS}
     geo_in.update(theta=o.value(sec["theta"]), U=o.value(sec["U"]))
-    if with_derivatives:
-        geo_in = _seeded(geo_in, GEOMETRY_SEEDS)
     # Symmetry: for an observer flying with the hub the geometry depends on the azimuth only;
     # when N is a multiple of B every blade runs through the same set of azimuths, so one blade
     # times B is exact (values and derivatives) and B times cheaper.
     factor = 1
     if observer_motion == "with_hub" and num_azimuths % num_blades == 0:
         factor, num_blades = num_blades, 1
-    geo = observer_geometry(geo_in, num_blades, num_azimuths, observer_motion)
+    if with_derivatives:
+        geo, geo_grads = observer_geometry_gradients(geo_in, num_blades, num_azimuths,
+                                                     observer_motion)
+    else:
+        geo = observer_geometry(geo_in, num_blades, num_azimuths, observer_motion)
     mechs = source_mechanisms(sec["U"], sec["alpha_deg"], sec["chord"], sec["span"], sec["c0"],
                               sec["nu"], 1.0, 1.0, boundary_layer=boundary_layer, h=h,
                               psi_deg=psi_deg)
@@ -312,13 +444,16 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
                       slice(-1, None)))
     w, amp_h, amp_l, log_d = (o.value(geo[k]) for k in ("weight", "amp_h", "amp_l",
                                                          "log_doppler"))
+    # The time weight enters every band mean square as a factor: ln w joins the per-source
+    # exponent, so the sums over blades and stations are plain sums.
+    ln_w = np.log(w)
     if not with_derivatives:
         total = 0.0
         for group, el in parts:
             g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                          log_doppler=log_d[..., el, :])
-            ms_src = sum(band_mean_squares(m, log_f, **g_args) for m in group)
-            total = total + np.sum(w[..., el, :] * ms_src, axis=(2, 3, 4))
+                          log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
+            for m in group:
+                total = total + band_mean_squares(m, log_f, **g_args).sum(axis=(2, 3, 4))
         return factor * total
 
     ns = len(SEEDS)
@@ -328,50 +463,47 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     J = np.zeros((ns, nn, no, nr, nb), dtype=np.result_type(w, float))
     ng = len(GEOMETRY_SEEDS)
     G = np.zeros((ng, nn, no, nr, nb), dtype=J.dtype)  # d ms / d geometry seeds
-    geo_duals = [geo[k] for k in ("amp_h", "amp_l", "log_doppler", "weight")]
+    # Per-source gradients of what multiplies or shifts the band mean squares: ms is
+    # proportional to amp w, so d ms = ms (d ln amp + d ln w) - k ms_su d log_doppler.
+    geo_grads[2] = (-LEVEL_TO_LN) * geo_grads[2]
     total = 0.0
     k_ln = LEVEL_TO_LN
     for group, el in parts:
         ne = nr if el == slice(None) else 1
-        wl = w[..., el, :]
-        w2 = wl[..., 0]
         g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                      log_doppler=log_d[..., el, :])
-        acc_h = acc_l = acc_su = 0.0
+                      log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
+        acc = [0.0, 0.0, 0.0]  # weighted ms with D_h, with D_l, and ms dS/du (per source-band)
         Jel = J[:, :, :, el, :]
 
-        def element_term(weighted_sum, dual):
-            # d ms / d (per-element dual): the coefficient summed over blades and stations
-            # (weighted), times the dual's gradient.
+        def element_term(source_sum, dual, scale):
+            # d ms / d (per-element dual): the coefficient summed over blades and stations,
+            # times the dual's gradient.
             g = np.broadcast_to(dual.g, (ns, nn, 1, 1, 1, ne, 1)).reshape(ns, nn, 1, ne, 1)
-            return g * weighted_sum[None]
+            return g * (scale * source_sum.sum(axis=(2, 3)))[None]
 
         for m in group:
             ms, ms_su, terms = band_mean_squares(m, log_f, with_derivatives=True, **g_args)
-            s_ms = np.einsum("noBje,noBjeb->noeb", w2, ms)
+            s_ms = ms.sum(axis=(2, 3))
             total = total + s_ms.sum(axis=2)
             if isinstance(m.level, o.Dual):
-                Jel += element_term(k_ln * s_ms, m.level)
+                g = np.broadcast_to(m.level.g, (ns, nn, 1, 1, 1, ne, 1)).reshape(ns, nn, 1, ne, 1)
+                Jel += g * (k_ln * s_ms)[None]
             if isinstance(m.log_peak, o.Dual):
-                Jel += element_term(-k_ln * np.einsum("noBje,noBjeb->noeb", w2, ms_su),
-                                    m.log_peak)
+                Jel += element_term(ms_su, m.log_peak, -k_ln)
             for coef, dual in terms:
-                Jel += element_term(k_ln * np.einsum("noBje,noBjeb->noeb", w2, coef), dual)
+                Jel += element_term(coef, dual, k_ln)
             low = m.low_directivity
             if np.any(low):
-                acc_l = acc_l + np.where(low, ms, 0.0)
-                acc_h = acc_h + np.where(low, 0.0, ms)
+                acc[1] = acc[1] + np.where(low, ms, 0.0)
+                acc[0] = acc[0] + np.where(low, 0.0, ms)
             else:
-                acc_h = acc_h + ms
-            acc_su = acc_su + ms_su
-        # Geometry: ms is proportional to amp; d / d log_doppler = -k ms_su; d / d w = ms.
-        coefs = (_per_amp(wl * acc_h, g_args["amp_h"]), _per_amp(wl * acc_l, g_args["amp_l"]),
-                 (-k_ln) * wl * acc_su, acc_h + acc_l)
+                acc[0] = acc[0] + ms
+            acc[2] = acc[2] + ms_su
         Gel = G[:, :, :, el, :]
-        for coef, dual in zip(coefs, geo_duals):
-            if np.isscalar(coef) or not isinstance(dual, o.Dual):
+        for coef, grad in zip(acc, geo_grads):
+            if np.isscalar(coef):
                 continue
-            g = np.broadcast_to(dual.g[..., el, :], (ng,) + coef.shape[:-1] + (1,))[..., 0]
+            g = np.broadcast_to(grad[..., el, :], (ng,) + coef.shape[:-1] + (1,))[..., 0]
             Gel += np.einsum("noBjeb,knoBje->knoeb", coef, g, optimize=True)
     # Geometry seeds -> component inputs: theta = alpha + phi; U from the loads (its 17-seed
     # gradient per element); the rest are inputs themselves.
