@@ -146,19 +146,36 @@ def brentq_solver(airfoil):
 
 
 def count_airfoil_calls(airfoil, run):
-    """Airfoil evaluations made by one call of ``run`` (the dominant cost of the solve)."""
+    """Airfoil evaluations made by one call of ``run`` (the dominant cost of the solve):
+    calls of ``evaluate`` and of the sections made by the solver's fast path
+    (``alpha_evaluator``, when the airfoil has one)."""
     calls = []
     original = airfoil.evaluate
+    make_section = getattr(airfoil, "alpha_evaluator", None)
 
     def counting(alpha, Re, Mach):
         calls.append(np.size(alpha))
         return original(alpha, Re, Mach)
 
+    def counting_section(Re, Mach):
+        section = make_section(Re, Mach)
+        if section is None:
+            return None
+
+        def counted(alpha):
+            calls.append(np.size(alpha))
+            return section(alpha)
+        return counted
+
     airfoil.evaluate = counting
+    if make_section is not None:
+        airfoil.alpha_evaluator = counting_section
     try:
         run()
     finally:
         del airfoil.evaluate
+        if make_section is not None:
+            del airfoil.alpha_evaluator
     return calls
 
 

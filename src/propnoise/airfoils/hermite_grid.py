@@ -13,6 +13,7 @@ _HERMITE = np.array([[1.0, 0.0, 0.0, 0.0],
                      [0.0, 0.0, 1.0, 0.0],
                      [-3.0, 3.0, -2.0, -1.0],
                      [2.0, -2.0, 1.0, 1.0]])
+_POWERS = np.arange(4.0)
 
 
 class HermiteGrid:
@@ -71,6 +72,8 @@ class HermiteGrid:
         self.num_kinds = 3 * n_out
         self.coef = np.ascontiguousarray(
             kinds.transpose(1, 2, 4, 3, 0).reshape((na - 1) * (ny - 1), 16 * 3 * n_out))
+        # The same table as (cell, u power, (t power, kind)), for fixed_y_evaluator.
+        self._coef_by_u_power = self.coef.reshape(-1, 4, 4 * self.num_kinds)
 
     def evaluate_rows(self, alpha, y):
         """Values and derivatives at flat arrays ``alpha`` (rad) and ``y`` (log10 Re).
@@ -108,3 +111,41 @@ class HermiteGrid:
         R *= t
         R += P[:k]
         return R
+
+    def fixed_y_evaluator(self, y):
+        """Evaluator of all rows along alpha at fixed ``y`` (a solver's sweep in alpha).
+
+        ``y`` (log10 Re) is a flat real array of m stations inside the grid's range (callers
+        clamp). The cell index and the powers of the local coordinate in y are computed here
+        once; the returned ``rows(alpha)`` takes real ``alpha`` of shape (m,) or (k, m) (any
+        angle: wrapped modulo 2 pi onto the grid) and returns an array of shape
+        ``alpha.shape + (1, 3 * num_out)``: per point the rows of :meth:`evaluate_rows` (the
+        outputs, their d/dy, their d/dalpha), with one gather and two small matrix products.
+        The same interpolant as :meth:`evaluate_rows` (summed in another order: equal to
+        rounding). Real inputs only.
+        """
+        v = (y - self.y0) * (1.0 / self.y_step)                     # >= 0 (y >= y0)
+        j = v.astype(np.intp)                                       # floor
+        np.minimum(j, self.num_y - 2, out=j)
+        upow = ((v - j)[:, None] ** _POWERS)[:, None, :]            # (m, 1, 4_u)
+        kinds = self.num_kinds
+        table = self._coef_by_u_power
+        alpha0, inv_step = self.alpha0, 1.0 / self.alpha_step
+        period = 2.0 * np.pi * inv_step
+        ny1, i_max = self.num_y - 1, self.num_alpha - 2
+        clip = period >= i_max + 1      # the grid ends short of alpha0 + 2 pi
+
+        def rows(alpha):
+            s = np.mod((alpha - alpha0) * inv_step, period)          # in [0, period]
+            i = s.astype(np.intp)                                   # floor (s >= 0)
+            if clip:
+                np.minimum(i, i_max, out=i)
+            t = s - i
+            i *= ny1
+            i += j
+            # Contract u, then t: (1, 4) @ (4, 4 * kinds) and (1, 4) @ (4, kinds) per point.
+            P = upow @ table.take(i, axis=0, mode="clip")
+            P = P.reshape(P.shape[:-2] + (4, kinds))
+            return (t[..., None, None] ** _POWERS) @ P
+
+        return rows

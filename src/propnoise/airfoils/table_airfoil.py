@@ -4,6 +4,7 @@
 ``model="neuralfoil"`` computes the polars of any coordinate file first.
 """
 
+import math
 from importlib import resources
 from pathlib import Path
 
@@ -381,3 +382,49 @@ class TableAirfoil:
             dcl_dalpha=dcl_da.reshape(shape), dcd_dalpha=dcd_da.reshape(shape),
             dcl_dRe=dcl_dre.reshape(shape), dcd_dRe=dcd_dre.reshape(shape),
             dcl_dMach=dcl_dm.reshape(shape), dcd_dMach=dcd_dm.reshape(shape))
+
+    def alpha_evaluator(self, Re, Mach):
+        """Fast path for solvers that sweep the angle of attack at fixed Re and Mach.
+
+        ``Re`` and ``Mach`` are flat real arrays of m stations. Returns ``section(alpha)``:
+        for real ``alpha`` of shape (m,) or (k, m), the pair ``(cl + 1j cd,
+        dcl_dalpha + 1j dcd_dalpha)`` of complex arrays of ``alpha``'s shape -- the values of
+        :meth:`evaluate` (equal to rounding), packed as the BEMT residual uses them. The
+        Reynolds and Mach dependence (cell, clamping, Prandtl-Glauert) is computed here once,
+        so each call is a handful of numpy operations. Returns None (use :meth:`evaluate`,
+        which words the error) when Re or Mach are out of range or not real 1-D arrays.
+        Real inputs only: complex step and the Re / Mach derivatives go through
+        :meth:`evaluate`.
+        """
+        Re, Mach = np.asarray(Re), np.asarray(Mach)
+        if (Re.ndim != 1 or Re.shape != Mach.shape or Re.size == 0
+                or Re.dtype.kind != "f" or Mach.dtype.kind != "f"):
+            return None
+        g = self._grid
+        with np.errstate(all="ignore"):
+            y = np.log10(Re)        # NaN or infinite unless 0 < Re < inf
+            # 1 / beta is finite (>= 1) exactly where |Mach| < 1; then Mach >= 0 is left.
+            inv_beta = 1.0 / np.sqrt(1.0 - Mach * Mach) if self.compressibility else None
+            finite = y @ inv_beta if self.compressibility else y.sum()
+        if not (math.isfinite(finite) and Mach.min() >= 0.0
+                and (self.compressibility or Mach.max() < 1.0)):
+            return None
+        rows = g.fixed_y_evaluator(np.minimum(np.maximum(y, g.y0), g.y_max))
+        scale = None
+        if self.compressibility:
+            # Prandtl-Glauert on cl and dcl_dalpha (kinds 0 and 4 of the rows).
+            scale = np.ones((Re.size, 1, g.num_kinds))
+            scale[:, 0, ::2 * g.num_out] = inv_beta[:, None]
+
+        def section(alpha):
+            R = rows(alpha)                                  # (..., m, 1, kinds)
+            if scale is not None:
+                R *= scale
+            cd = R[..., 0, 1]
+            np.exp(cd, out=cd)                               # log cd -> cd
+            dcd = R[..., 0, 5]
+            np.multiply(dcd, cd, out=dcd)                    # d log cd -> dcd/dalpha
+            # (cl, cd) and (dcl_dalpha, dcd_dalpha) are adjacent: complex views.
+            return R[..., 0, 0:2].view(complex)[..., 0], R[..., 0, 4:6].view(complex)[..., 0]
+
+        return section

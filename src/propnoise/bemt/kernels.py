@@ -67,6 +67,7 @@ Newton steps), against six for the previous bracket + Chandrupatla refinement.
 """
 
 import functools
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -280,8 +281,24 @@ def solver_constants(stations, *, num_blades, tip_loss=True, hub_loss=True, shap
         factors.append(flat((0.5 * num_blades) * (Rtip - radii) / radii))
     if hub_loss:
         factors.append(flat((0.5 * num_blades / Rhub) * (radii - Rhub)))
-    const["loss"] = np.stack(factors) if factors else None
+    const["loss"] = np.array(factors) if factors else None   # (num_factors, m)
     return const
+
+
+def _with_section(const, airfoil):
+    """``const`` with the solver's fast section evaluator (``"section"``) where the airfoil
+    offers one (:meth:`propnoise.airfoils.TableAirfoil.alpha_evaluator`) for these inputs,
+    and the complex factors of the residual's closing products (``"mix"``). Without an
+    evaluator (other airfoils, or inputs it rejects: :meth:`evaluate` then words the error)
+    :func:`residual_and_slope` calls ``airfoil.evaluate``."""
+    out = dict(const)
+    v = const["v_over_Vy"]
+    out["mix"] = (-v - 1j, 1.0 - 1j * v)
+    make = getattr(airfoil, "alpha_evaluator", None)
+    # Non-finite pitch: alpha is too, which evaluate() reports.
+    if make is not None and math.isfinite(const["theta"].sum()):
+        out["section"] = make(const["Re"], const["Mach"])
+    return out
 
 
 def _phi_state(phi, const, airfoil):
@@ -451,13 +468,17 @@ def residual_and_slope(phi, const, airfoil):
     evaluation. ``const`` comes from :func:`solver_constants` (flat station arrays); ``phi``
     has their shape, or is a (num_points, 1) grid. Returns ``(R, dR_dphi)``.
     """
-    coef = airfoil.evaluate(const["theta"] - phi, const["Re"], const["Mach"])
+    section = const.get("section")
+    if section is None:
+        coef = airfoil.evaluate(const["theta"] - phi, const["Re"], const["Mach"])
+        coefs, dcoefs = coef.cl + 1j * coef.cd, coef.dcl_dalpha + 1j * coef.dcd_dalpha
+    else:
+        coefs, dcoefs = section(const["theta"] - phi)
     # cn + i ct = (cl + i cd) exp(i phi); d/dphi = -d/dalpha on cl, cd.
     rot = np.exp(1j * phi)
     c, s = rot.real, rot.imag
-    z = (coef.cl + 1j * coef.cd) * rot
-    dz = 1j * z - (coef.dcl_dalpha + 1j * coef.dcd_dalpha) * rot
-    cn, ct, dcn, dct = z.real, z.imag, dz.real, dz.imag
+    z = coefs * rot
+    dz = 1j * z - dcoefs * rot
     cot = c / s
     all_positive = phi.min() > 0.0
     abs_s = s if all_positive else np.abs(s)
@@ -468,7 +489,7 @@ def residual_and_slope(phi, const, airfoil):
     if factors is None:
         F, sum_terms = 1.0, 0.0
     else:
-        if np.ndim(abs_s) > 1:
+        if abs_s.ndim > 1:
             factors = factors[:, None]
         g = factors / abs_s
         e = np.exp(-g)
@@ -483,13 +504,25 @@ def residual_and_slope(phi, const, airfoil):
     # d(log F)/dphi = -sum_terms cot(phi), so dq/dphi = -q (d(log F)/dphi + cot(phi)).
     q = const["solidity_q"] / (F * s)
     dq = q * cot * (sum_terms - 1.0)
-    tang = c + q * ct
-    dtang = dq * ct + q * dct - s
-    qcn = q * cn
-    dqcn = dq * cn + q * dcn
+    qz = q * z                                           # q cn + i q ct
+    dqz = dq * z + q * dz
+    qcn = qz.real
+    v_over_Vy = const["v_over_Vy"]
+    if all_positive:
+        # sin(phi)(1 - k) - (Vx/Vy) cos(phi)(1 + kp) = Re((-Vx/Vy - i) X) with
+        # X = cos(phi)(1 + kp) + i sin(phi)(1 - k) = exp(i phi) - i q (cn + i ct), and
+        # dX/dphi = i (exp(i phi) - d(q (cn + i ct))/dphi): two complex products give R, R'.
+        empirical = qcn < -_TWO_THIRDS * s
+        if not empirical.any():
+            mix = const.get("mix")
+            if mix is None:
+                mix = (-v_over_Vy - 1j, 1.0 - 1j * v_over_Vy)
+            return ((rot - 1j * qz) * mix[0]).real, ((rot - dqz) * mix[1]).real
+    qct, dqcn, dqct = qz.imag, dqz.real, dqz.imag
+    tang = c + qct
+    dtang = dqct - s
     if all_positive:
         axial, daxial = s - qcn, c - dqcn                # sin(phi)(1 - k)
-        empirical = qcn < -_TWO_THIRDS * s
     else:
         positive = phi > 0.0
         sign = np.where(positive, -1.0, 1.0)
@@ -501,7 +534,6 @@ def residual_and_slope(phi, const, airfoil):
         sel = [np.broadcast_to(x, shape)[empirical]
                for x in (s, c, qcn, dqcn, F, -F * sum_terms * cot)]
         axial[empirical], daxial[empirical] = _buhl_term_and_slope(*sel)
-    v_over_Vy = const["v_over_Vy"]
     return axial - v_over_Vy * tang, daxial - v_over_Vy * dtang
 
 
@@ -530,6 +562,8 @@ def _buhl_term_and_slope(s, c, qcn, dqcn, F, dF):
 # Vectorized bracketing solver
 # ---------------------------------------------------------------------------------------------
 _EPS_PHI = 1e-6
+#: Rounding level of an angle up to pi (added to the solver's tolerance).
+_ANGLE_ROUNDING = 4.0 * np.finfo(float).eps * np.pi
 #: Ning's search order for Vx >= 0, Vy > 0, each quadrant scanned outward from phi = 0.
 QUADRANTS = (
     (_EPS_PHI, 0.5 * np.pi),
@@ -606,9 +640,10 @@ def hermite_root(xa, xb, fa, fb, da, db, steps=1):
     h = xb - xa
     with np.errstate(all="ignore"):
         # p(t) = fa + ha t + A t^2 + B t^3, ha = h da, hb = h db (the Hermite cubic). The
-        # clipping maps NaN to 0 (end a): non-finite data give a start at the bracket end.
+        # clipping to [0, 1] maps NaN to 0 (end a): non-finite data give a start at the
+        # bracket end.
         t = fa / (fa - fb)
-        t = np.where(t >= 0.0, np.where(t <= 1.0, t, 1.0), 0.0)
+        t = np.minimum(np.fmax(t, 0.0), 1.0)                # fmax maps NaN to 0
         ha, hb = h * da, h * db
         A = 3.0 * (fb - fa) - 2.0 * ha - hb
         B = 2.0 * (fa - fb) + ha + hb
@@ -616,7 +651,7 @@ def hermite_root(xa, xb, fa, fb, da, db, steps=1):
             p = fa + t * (ha + t * (A + t * B))
             dp = ha + t * (2.0 * A + 3.0 * t * B)
             t = t - p / dp
-            t = np.where(t >= 0.0, np.where(t <= 1.0, t, 1.0), 0.0)
+            t = np.minimum(np.fmax(t, 0.0), 1.0)
     return xa + t * h
 
 
@@ -660,12 +695,14 @@ def safeguarded_newton(f, xa, xb, fa, fb, x0, xtol=1e-12, maxiter=100, prev=None
     converged : bool ndarray (m,)
         False where ``f`` was not finite at an iterate or ``maxiter`` was reached.
     """
-    tol = xtol + 4.0 * np.finfo(float).eps * np.pi
+    tol = xtol + _ANGLE_ROUNDING
     lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
     flo_pos = np.where(xa <= xb, fa, fb) > 0.0
     x = np.array(x0, dtype=float)
     x_prev, df_prev, size_prev = (None, None, None) if prev is None else prev
     done = failed = np.zeros(x.shape, dtype=bool)
+    any_done = False
+    count = np.count_nonzero        # the cheapest any / all of a small boolean array
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(maxiter):
             fx, dfx = f(x)
@@ -681,7 +718,7 @@ def safeguarded_newton(f, xa, xb, fa, fb, x0, xtol=1e-12, maxiter=100, prev=None
                 accept = small
             else:
                 rate = size / size_prev      # 0/0 (f = 0 after a bisection): NaN, see below
-                if small.any():
+                if count(small):
                     # Linear contraction at rate r leaves r / (1 - r) |s| after the step (a
                     # step at the rounding level, 1e-3 tol, is accepted whatever the rate).
                     accept = small & ((rate * size <= tol * (1.0 - rate))
@@ -696,7 +733,7 @@ def safeguarded_newton(f, xa, xb, fa, fb, x0, xtol=1e-12, maxiter=100, prev=None
                            & (half_curv * (size * size) <= 2.0 * tol))
             # (f = 0 gives a zero step: accepted above, whatever the rate.)
             inside = (xn >= lo) & (xn <= hi)
-            if inside.all():
+            if count(inside) == inside.size:
                 size_prev = size
             else:
                 # Bisect where Newton would leave the bracket (also for non-finite steps);
@@ -706,25 +743,29 @@ def safeguarded_newton(f, xa, xb, fa, fb, x0, xtol=1e-12, maxiter=100, prev=None
                 size_prev = np.where(outside, 0.0, size)
                 accept = (accept & inside) | (hi - lo <= 2.0 * tol)
             x_prev, df_prev = x, dfx
-            if not np.isfinite(fx).all():
-                bad = ~np.isfinite(fx)
+            finite = np.isfinite(fx)
+            if count(finite) < finite.size:
+                bad = ~finite
                 failed = failed | (bad & ~done)
                 accept |= bad
             # Brackets finished earlier keep their value.
-            if done.any():
+            if any_done:
                 np.copyto(xn, x, where=done)
                 done = done | accept
             else:
                 done = accept
             x = xn
-            if done.all():
+            num_done = count(done)
+            if num_done == done.size:
                 break
+            any_done = num_done > 0
     return x, done & ~failed & np.isfinite(x)
 
 
 def _subset(const, idx):
+    # (The per-solve extras of _with_section are rebuilt for a subset, not indexed.)
     return {k: (None if val is None else val[:, idx] if k == "loss" else val[idx])
-            for k, val in const.items()}
+            for k, val in const.items() if k not in ("section", "mix")}
 
 
 def _raise_with_station_index(err, airfoil, const, shape, where):
@@ -789,12 +830,15 @@ def solve_inflow(stations, *, num_blades, airfoil, tip_loss=True, hub_loss=True,
             for start, stop in QUADRANTS:
                 sub = const if unresolved is None else _subset(const, unresolved)
 
-                # Re and Mach at the grid's shape: the airfoil need not broadcast them.
-                rows = num_bracket_points + (guess is not None)
-                on_grid = dict(sub)
-                for key in ("Re", "Mach"):
-                    on_grid[key] = np.empty((rows, sub[key].size))
-                    on_grid[key][...] = sub[key]
+                sub = _with_section(sub, airfoil)
+                on_grid = sub
+                if sub.get("section") is None:
+                    # Re and Mach at the grid's shape: the airfoil need not broadcast them.
+                    rows = num_bracket_points + (guess is not None)
+                    on_grid = dict(sub)
+                    for key in ("Re", "Mach"):
+                        on_grid[key] = np.empty((rows, sub[key].size))
+                        on_grid[key][...] = sub[key]
 
                 def on_grid_fun(x, grid_const=on_grid):
                     return residual_and_slope(x, grid_const, airfoil)
@@ -808,7 +852,7 @@ def solve_inflow(stations, *, num_blades, airfoil, tip_loss=True, hub_loss=True,
                 if not all_found:
                     if not found.any():
                         continue
-                    sub = _subset(sub, found)
+                    sub = _with_section(_subset(sub, found), airfoil)
                     out = [x[found] for x in out]
                     xa, xb, fa, fb, da, db = out[1:7]
 
@@ -825,7 +869,7 @@ def solve_inflow(stations, *, num_blades, airfoil, tip_loss=True, hub_loss=True,
                     lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
                     usable = (g >= lo) & (g <= hi) & (xg >= lo) & (xg <= hi)
                     size = np.where(usable, np.abs(step), 0.0)
-                    tol = xtol + 4.0 * np.finfo(float).eps * np.pi
+                    tol = xtol + _ANGLE_ROUNDING
                     if usable.all() and size.max() <= 1e-3 * tol:
                         root, ok = xg, np.isfinite(xg)
                         prev = False
