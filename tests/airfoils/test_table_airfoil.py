@@ -257,6 +257,52 @@ def test_bad_inputs_raise(mh117, alpha, re_number, mach, match):
         mh117.evaluate(alpha, re_number, mach)
 
 
+@pytest.mark.parametrize("compressible", [True, False])
+def test_alpha_evaluator_equals_evaluate(mh117, mh117_incompressible, compressible):
+    """The solver's fast path (fixed Re, Mach per station) gives evaluate's cl, cd and alpha
+    slopes to rounding, for any angle (wrapped) and Re beyond the table (held constant)."""
+    foil = mh117 if compressible else mh117_incompressible
+    rng = np.random.default_rng(4)
+    m = 40
+    re_number = 10 ** rng.uniform(4.5, 7.0, m)
+    mach = rng.uniform(0.0, 0.9, m)
+    section = foil.alpha_evaluator(re_number, mach)
+    for shape in ((m,), (7, m)):
+        alpha = rng.uniform(-3 * np.pi, 3 * np.pi, shape)
+        alpha.flat[:4] = [-np.pi, np.pi, 0.0, np.nextafter(np.pi, 0.0)]
+        coefs, slopes = section(alpha)
+        ref = foil.evaluate(alpha, np.broadcast_to(re_number, shape),
+                            np.broadcast_to(mach, shape))
+        assert coefs.shape == slopes.shape == shape
+        for got, name in ((coefs.real, "cl"), (coefs.imag, "cd"), (slopes.real, "dcl_dalpha"),
+                          (slopes.imag, "dcd_dalpha")):
+            want = getattr(ref, name)
+            np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-11 * np.abs(want).max(),
+                                       err_msg=name)
+
+
+@pytest.mark.parametrize("re_number, mach", [
+    (0.0, 0.3), (-1e6, 0.3), (np.nan, 0.3), (np.inf, 0.3), (1e6, 1.0), (1e6, 1.3),
+    (1e6, -0.1), (1e6, np.nan)])
+def test_alpha_evaluator_declines_what_evaluate_rejects(mh117, mh117_incompressible,
+                                                         re_number, mach):
+    """Out-of-range Re or Mach: no fast path (None), so the caller's evaluate() raises."""
+    re_arr, mach_arr = np.array([1e6, re_number]), np.array([0.3, mach])
+    for foil in (mh117, mh117_incompressible):
+        assert foil.alpha_evaluator(re_arr, mach_arr) is None
+        with pytest.raises(InputRangeError):
+            foil.evaluate(np.zeros(2), re_arr, mach_arr)
+
+
+def test_alpha_evaluator_is_real_and_flat_only(mh117):
+    re_number, mach = np.full(3, 1e6), np.full(3, 0.3)
+    assert mh117.alpha_evaluator(re_number + 0j, mach) is None
+    assert mh117.alpha_evaluator(re_number, mach + 1e-30j) is None
+    assert mh117.alpha_evaluator(re_number[None], mach[None]) is None
+    assert mh117.alpha_evaluator(re_number, mach[:2]) is None
+    assert mh117.alpha_evaluator(re_number, mach) is not None
+
+
 def test_cd_max_option(airfoil_cache, mh117):
     with pytest.raises(ValueError, match="at most one"):
         load_airfoil("mh117", cd_max=1.2, aspect_ratio=8.0, cache_dir=airfoil_cache)

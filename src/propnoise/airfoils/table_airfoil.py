@@ -234,6 +234,7 @@ class TableAirfoil:
     Cost: the first fit takes a few seconds (SMT RMTB + sampling), then loads from the cache in
     about 0.15 s; one evaluation of 300 points with all derivatives about 0.1-0.15 ms
     (``benchmarks/bench_airfoil.py``). The cell coefficient table takes about 33 MB.
+    :meth:`alpha_evaluator` is the BEMT solver's cheaper path at fixed Re and Mach.
 
     Parameters
     ----------

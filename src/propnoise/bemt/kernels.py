@@ -63,7 +63,10 @@ the first sign change (all stations in one evaluation of the residual and its sl
 starts :func:`safeguarded_newton`, whose iterates never leave the sign-change bracket
 (bisection where a Newton step would), so it converges wherever a bracket exists. For the X-57
 blade with the MH117 table this is three airfoil evaluations per solve (the grid, then two
-Newton steps), against six for the previous bracket + Chandrupatla refinement.
+Newton steps), against six for the previous bracket + Chandrupatla refinement. An airfoil may
+offer the solver a faster evaluator at the stations' fixed Re and Mach (``alpha_evaluator``,
+see :meth:`propnoise.airfoils.TableAirfoil.alpha_evaluator`); it is asked once per solve, and
+``evaluate`` is used otherwise (any other airfoil, inputs the evaluator declines, complex step).
 """
 
 import functools
@@ -466,7 +469,9 @@ def residual_and_slope(phi, const, airfoil):
     differentiate with respect to every input); this plain-array version differentiates with
     respect to ``phi`` only, for the solver's Newton steps, at about half the cost of a dual
     evaluation. ``const`` comes from :func:`solver_constants` (flat station arrays); ``phi``
-    has their shape, or is a (num_points, 1) grid. Returns ``(R, dR_dphi)``.
+    has their shape, or is a (num_points, 1) grid. Returns ``(R, dR_dphi)``. Where ``const``
+    also holds a ``"section"`` evaluator (:func:`_with_section`) it replaces
+    ``airfoil.evaluate``.
     """
     section = const.get("section")
     if section is None:
