@@ -100,19 +100,25 @@ def best_of(fn, repeats):
 
 
 def measure(prob, repeats):
+    """Best-of times of run_model alone and of run_model followed by compute_totals (the pair an
+    optimizer's iteration makes; the component reuses the run's band values for the partials)."""
     wrt = list(STATION_INPUTS + NODE_INPUTS)
-    prob.run_model()
-    prob.compute_totals(of=["oaspl_a_total"], wrt=wrt)
+
+    def iteration():
+        prob.run_model()
+        prob.compute_totals(of=["oaspl_a_total"], wrt=wrt)
+
+    iteration()
     t_run = best_of(prob.run_model, repeats)
-    t_tot = best_of(lambda: prob.compute_totals(of=["oaspl_a_total"], wrt=wrt), repeats)
-    return t_run, t_tot
+    t_pair = best_of(iteration, repeats)
+    return t_run, t_pair - t_run
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, no scaling table")
     args = parser.parse_args()
-    repeats = 5 if args.quick else 20
+    repeats = 10 if args.quick else 30
     tonal = tonal_problem()
     tonal.run_model()
     tonal.compute_totals(of=["oaspl_a"], wrt=["chord", "theta"])
@@ -124,7 +130,8 @@ def main():
         t_run, t_tot = measure(make_problem(num_azimuths=naz), repeats)
         print(f"X-57 case: 15 elements x 3 blades x {naz} azimuths, 1 observer, 30 bands")
         print(f"  run_model       {1e3 * t_run:7.2f} ms")
-        print(f"  compute_totals  {1e3 * t_tot:7.2f} ms  (oaspl_a_total wrt {9 * 15 + 5} inputs)")
+        print(f"  compute_totals  {1e3 * t_tot:7.2f} ms  (oaspl_a_total wrt {9 * 15 + 5} inputs; "
+              f"best pair minus best run_model)")
         print(f"  sum             {1e3 * (t_run + t_tot):7.2f} ms  (goal < 10 ms); "
               f"{(t_run + t_tot) / t_tonal:.2f} x the tonal model")
     if args.quick:

@@ -13,7 +13,7 @@ from propnoise.bemt._dual import Dual, sqrt, value, where
 LN10 = np.log(10.0)
 
 __all__ = ["Dual", "LN10", "value", "real", "log10", "pow10", "absolute", "sign", "sqrt",
-           "where", "select"]
+           "where", "select", "piecewise"]
 
 
 def real(x):
@@ -50,4 +50,24 @@ def select(conditions, choices, default):
     out = default
     for cond, choice in zip(reversed(conditions), reversed(choices)):
         out = where(cond, choice, out)
+    return out
+
+
+def piecewise(conditions, branches, default):
+    """:func:`select` with the choices as callables, each evaluated only if some element takes
+    it (the first true condition wins; ``default`` where none holds). A correlation's elements
+    usually all fall in one branch, which then is the only one computed."""
+    remaining = None
+    picks = []
+    for cond in conditions:
+        cond = np.asarray(cond)
+        pick = cond if remaining is None else remaining & cond
+        remaining = ~cond if remaining is None else remaining & ~cond
+        picks.append(pick)
+    picks.append(remaining)
+    choices = list(branches) + [default]
+    used = [i for i, pick in enumerate(picks) if pick.any()]
+    out = choices[used[-1]]()
+    for i in reversed(used[:-1]):
+        out = where(picks[i], choices[i](), out)
     return out

@@ -70,9 +70,8 @@ def bl_zero_angle(Rc, boundary_layer="tripped"):
     lr = o.log10(Rc)
     if boundary_layer == "tripped":
         d0 = o.pow10(1.892 - 0.9045 * lr + 0.0596 * lr * lr)
-        low = 0.0601 * o.pow10(-0.114 * lr)
-        high = o.pow10(3.411 - 1.5397 * lr + 0.1059 * lr * lr)
-        ds0 = o.where(o.real(Rc) <= 0.3e6, low, high)
+        ds0 = o.piecewise([o.real(Rc) <= 0.3e6], [lambda: 0.0601 * o.pow10(-0.114 * lr)],
+                          lambda: o.pow10(3.411 - 1.5397 * lr + 0.1059 * lr * lr))
     else:
         d0 = o.pow10(1.6569 - 0.9045 * lr + 0.0596 * lr * lr)
         ds0 = o.pow10(3.0187 - 1.5397 * lr + 0.1059 * lr * lr)
@@ -90,19 +89,19 @@ def bl_angle_ratios(alpha_deg, boundary_layer="tripped"):
     dp = o.pow10(-0.04175 * a + 0.00106 * a * a)
     dsp = o.pow10(-0.0432 * a + 0.00113 * a * a)
     if boundary_layer == "tripped":
-        ds = o.select([ar <= 5.0, ar <= 12.5],
-                      [o.pow10(0.0311 * a), 0.3468 * o.pow10(0.1231 * a)],
-                      5.718 * o.pow10(0.0258 * a))
-        dss = o.select([ar <= 5.0, ar <= 12.5],
-                       [o.pow10(0.0679 * a), 0.381 * o.pow10(0.1516 * a)],
-                       14.296 * o.pow10(0.0258 * a))
+        ds = o.piecewise([ar <= 5.0, ar <= 12.5],
+                         [lambda: o.pow10(0.0311 * a), lambda: 0.3468 * o.pow10(0.1231 * a)],
+                         lambda: 5.718 * o.pow10(0.0258 * a))
+        dss = o.piecewise([ar <= 5.0, ar <= 12.5],
+                          [lambda: o.pow10(0.0679 * a), lambda: 0.381 * o.pow10(0.1516 * a)],
+                          lambda: 14.296 * o.pow10(0.0258 * a))
     else:
-        ds = o.select([ar <= 7.5, ar <= 12.5],
-                      [o.pow10(0.03114 * a), 0.0303 * o.pow10(0.2336 * a)],
-                      12.0 * o.pow10(0.0258 * a))
-        dss = o.select([ar <= 7.5, ar <= 12.5],
-                       [o.pow10(0.0679 * a), 0.0162 * o.pow10(0.3066 * a)],
-                       52.42 * o.pow10(0.0258 * a))
+        ds = o.piecewise([ar <= 7.5, ar <= 12.5],
+                         [lambda: o.pow10(0.03114 * a), lambda: 0.0303 * o.pow10(0.2336 * a)],
+                         lambda: 12.0 * o.pow10(0.0258 * a))
+        dss = o.piecewise([ar <= 7.5, ar <= 12.5],
+                          [lambda: o.pow10(0.0679 * a), lambda: 0.0162 * o.pow10(0.3066 * a)],
+                          lambda: 52.42 * o.pow10(0.0258 * a))
     return dp, dsp, ds, dss
 
 
@@ -151,9 +150,12 @@ def st2(alpha_deg, M):
     """St2, eq. (34)."""
     a = alpha_deg
     ar = o.real(a)
-    da = o.where(ar < 1.33, 0.0 * a, a - 1.33)  # keeps the middle branch finite elsewhere
-    factor = o.select([ar < 1.33, ar <= 12.5], [1.0 + 0.0 * a, o.pow10(0.0054 * da * da)],
-                      4.72 + 0.0 * a)
+    factor = o.piecewise(
+        [ar < 1.33, ar <= 12.5],
+        # (the middle branch at max(alpha*, 1.33): finite wherever it is evaluated)
+        [lambda: 1.0 + 0.0 * a,
+         lambda: o.pow10(0.0054 * (d := o.where(ar < 1.33, 0.0 * a, a - 1.33)) * d)],
+        lambda: 4.72 + 0.0 * a)
     return st1(M) * factor
 
 
@@ -200,17 +202,19 @@ def b_max(b):
 def a0_of_rc(Rc):
     """a0(Rc), eq. (38)."""
     r = o.real(Rc)
-    return o.select([r < 9.52e4, r <= 8.57e5],
-                    [0.57 + 0.0 * Rc, -9.57e-13 * (Rc - 8.57e5) * (Rc - 8.57e5) + 1.13],
-                    1.13 + 0.0 * Rc)
+    return o.piecewise([r < 9.52e4, r <= 8.57e5],
+                       [lambda: 0.57 + 0.0 * Rc,
+                        lambda: -9.57e-13 * (Rc - 8.57e5) * (Rc - 8.57e5) + 1.13],
+                       lambda: 1.13 + 0.0 * Rc)
 
 
 def b0_of_rc(Rc):
     """b0(Rc), eq. (44)."""
     r = o.real(Rc)
-    return o.select([r < 9.52e4, r <= 8.57e5],
-                    [0.30 + 0.0 * Rc, -4.48e-13 * (Rc - 8.57e5) * (Rc - 8.57e5) + 0.56],
-                    0.56 + 0.0 * Rc)
+    return o.piecewise([r < 9.52e4, r <= 8.57e5],
+                       [lambda: 0.30 + 0.0 * Rc,
+                        lambda: -4.48e-13 * (Rc - 8.57e5) * (Rc - 8.57e5) + 0.56],
+                       lambda: 0.56 + 0.0 * Rc)
 
 
 def _interp_ratio(x0, fmin, fmax):
@@ -255,11 +259,14 @@ def _ab_curve(a, ar, root, c, derivatives):
     sq, line = ar < lim_sq, ar <= lim_line
     val = np.where(sq, root - c[2], np.where(line, l1 * a + l0,
                                               ((c3 * a + c2) * a + c1) * a + c0))
-    if not derivatives:
-        return val, None
-    der = np.where(sq, (-c[1]) * a / root,
-                   np.where(line, l1, (3.0 * c3 * a + 2.0 * c2) * a + c1))
-    return val, der
+    return val, (_ab_curve_slope(a, ar, root, c) if derivatives else None)
+
+
+def _ab_curve_slope(a, ar, root, c):
+    """d/da of :func:`_ab_curve`."""
+    (lim_sq, lim_line), (l1, _), (c3, c2, c1, _) = c[3], c[4], c[5]
+    return np.where(ar < lim_sq, (-c[1]) * a / root,
+                    np.where(ar <= lim_line, l1, (3.0 * c3 * a + 2.0 * c2) * a + c1))
 
 
 def _full(u, other_shape):
@@ -315,53 +322,91 @@ def _horner(coefs, a):
     return out
 
 
-def _shape_ab(u, ratio, kind, derivatives=True, scale=1.0, offset=0.0):
+def _shape_ab(u, ratio, kind, derivatives=True, scale=1.0, offset=0.0, overwrite_u=False):
     """Shape ``kind`` ("A" or "B") at u = log10(St/St_peak): ``scale`` F + ``offset``, dF/du and
     dF/d(ratio) (``offset`` broadcasts against ``u``, e.g. a per-source exponent).
 
     F = F_min(|u|) + ratio (F_max(|u|) - F_min(|u|)) (eqs. 40, 46). Beyond the last breakpoint
     of both curves F is one cubic whose coefficients mix per source; that is evaluated
     everywhere, and the few bands near the peak (|u| below the last breakpoint) are then
-    overwritten with the full piecewise form. Band level, plain arrays.
+    overwritten with the full piecewise form. Band level, plain arrays. ``overwrite_u``: ``u``
+    is the caller's scratch array (it then holds |u| on return).
     """
+    setup = _ab_setup(u, ratio, kind, np.shape(offset), overwrite_u)
+    val = _ab_value(setup, scale, offset)
+    if not derivatives:
+        return val, None, None
+    return (val,) + _ab_derivatives(setup)
+
+
+def _ab_setup(u, ratio, kind, offset_shape=(), overwrite_u=False):
+    """What the value and the derivatives of the A/B shape share: |u|, where u < 0, and the
+    near-peak points (flat indices, their |u| and ratio)."""
     cmin, cmax = _AB_CURVES[kind]
-    u = _full(u, np.broadcast_shapes(np.shape(ratio), np.shape(offset)))
+    full = _full(u, np.broadcast_shapes(np.shape(ratio), offset_shape))
+    overwrite_u = overwrite_u and full is u
+    u = full
+    st = dict(kind=kind, ratio=ratio, sgn=None, negative=None)
     if np.iscomplexobj(u):
-        ar = np.abs(u.real)
-        sgn = np.where(u.real < 0.0, -1.0, 1.0)
-        a = u * sgn
+        st["ar"] = np.abs(u.real)
+        st["sgn"] = np.where(u.real < 0.0, -1.0, 1.0)
+        st["a"] = u * st["sgn"]
     else:
-        a = ar = np.abs(u)
-        sgn = None  # d/du = -d/da where u < 0 (and 0 at u = 0 on every branch)
-    cubic_min, cubic_max = np.asarray(cmin[5]), np.asarray(cmax[5])
-    diff = cubic_max - cubic_min
-    # Per-source coefficients (small arrays) first, then one in-place Horner per output.
-    k3, k2, k1, k0 = (cubic_min[i] + ratio * diff[i] for i in range(4))
-    val = _horner((scale * k3, scale * k2, scale * k1, scale * k0 + offset), a)
-    if derivatives:
-        der = _horner((3.0 * k3, 2.0 * k2, k1), a)
-        span = _horner(diff, a)
+        # d/du = -d/da where u < 0 (and 0 at u = 0 on every branch)
+        st["negative"] = u < 0.0
+        st["a"] = st["ar"] = np.abs(u, out=u) if overwrite_u else np.abs(u)
+    a, ar = st["a"], st["ar"]
     inner = np.flatnonzero(ar <= max(cmin[3][1], cmax[3][1]))
+    st["inner"] = inner
     if inner.size:
         ai = a.take(inner)
         ari = ai if ar is a else ar.take(inner)
-        ri = _broadcast_take(ratio, a.shape, inner)
-        root = np.sqrt(np.where(ari < max(cmin[3][0], cmax[3][0]), cmin[0] - cmin[1] * ai * ai,
-                                1.0))
-        vmin, dmin = _ab_curve(ai, ari, root, cmin, derivatives)
-        vmax, dmax = _ab_curve(ai, ari, root, cmax, derivatives)
-        val.put(inner, scale * (vmin + ri * (vmax - vmin))
+        st.update(ai=ai, ari=ari, ri=_broadcast_take(ratio, a.shape, inner),
+                  root=np.sqrt(np.where(ari < max(cmin[3][0], cmax[3][0]),
+                                        cmin[0] - cmin[1] * ai * ai, 1.0)))
+    return st
+
+
+def _ab_coefficients(st):
+    cmin, cmax = _AB_CURVES[st["kind"]]
+    cubic_min, cubic_max = np.asarray(cmin[5]), np.asarray(cmax[5])
+    diff = cubic_max - cubic_min
+    return cmin, cmax, diff, [cubic_min[i] + st["ratio"] * diff[i] for i in range(4)]
+
+
+def _ab_value(st, scale=1.0, offset=0.0):
+    """``scale`` F + ``offset`` from :func:`_ab_setup` (keeps the near-peak curve values)."""
+    cmin, cmax, _, (k3, k2, k1, k0) = _ab_coefficients(st)
+    # Per-source coefficients (small arrays) first, then one in-place Horner.
+    a = st["a"]
+    val = _horner((scale * k3, scale * k2, scale * k1, scale * k0 + offset), a)
+    inner = st["inner"]
+    if inner.size:
+        vmin = _ab_curve(st["ai"], st["ari"], st["root"], cmin, False)[0]
+        vmax = _ab_curve(st["ai"], st["ari"], st["root"], cmax, False)[0]
+        st["span_inner"] = vmax - vmin
+        val.put(inner, scale * (vmin + st["ri"] * st["span_inner"])
                 + _broadcast_take(offset, a.shape, inner))
-        if derivatives:
-            der.put(inner, dmin + ri * (dmax - dmin))
-            span.put(inner, vmax - vmin)
-    if not derivatives:
-        return val, None, None
-    if sgn is None:
-        np.negative(der, out=der, where=u < 0.0)
+    return val
+
+
+def _ab_derivatives(st):
+    """dF/du and dF/d(ratio) from :func:`_ab_setup` and :func:`_ab_value`."""
+    cmin, cmax, diff, (k3, k2, k1, _) = _ab_coefficients(st)
+    a = st["a"]
+    der = _horner((3.0 * k3, 2.0 * k2, k1), a)
+    span = _horner(diff, a)
+    inner = st["inner"]
+    if inner.size:
+        dmin = _ab_curve_slope(st["ai"], st["ari"], st["root"], cmin)
+        dmax = _ab_curve_slope(st["ai"], st["ari"], st["root"], cmax)
+        der.put(inner, dmin + st["ri"] * (dmax - dmin))
+        span.put(inner, st["span_inner"])
+    if st["sgn"] is None:
+        np.negative(der, out=der, where=st["negative"])
     else:
-        der *= sgn
-    return val, der, span
+        der *= st["sgn"]
+    return der, span
 
 
 def shape_a(st_ratio, Rc):
@@ -378,14 +423,16 @@ def k1(Rc):
     """K1(Rc) [dB], eq. (47)."""
     r = o.real(Rc)
     lr = o.log10(Rc)
-    return o.select([r < 2.47e5, r <= 8.0e5], [-4.31 * lr + 156.3, -9.0 * lr + 181.6],
-                    128.5 + 0.0 * lr)
+    return o.piecewise([r < 2.47e5, r <= 8.0e5],
+                       [lambda: -4.31 * lr + 156.3, lambda: -9.0 * lr + 181.6],
+                       lambda: 128.5 + 0.0 * lr)
 
 
 def delta_k1(alpha_deg, R_dstar_p):
     """Delta K1 [dB], eq. (48); R_dstar_p = U delta*_p / nu."""
-    return o.where(o.real(R_dstar_p) <= 5000.0, alpha_deg * (1.43 * o.log10(R_dstar_p) - 5.29),
-                   0.0 * alpha_deg)
+    return o.piecewise([o.real(R_dstar_p) <= 5000.0],
+                       [lambda: alpha_deg * (1.43 * o.log10(R_dstar_p) - 5.29)],
+                       lambda: 0.0 * alpha_deg + 0.0 * R_dstar_p)
 
 
 def k2_minus_k1(alpha_deg, M):
@@ -420,9 +467,9 @@ def stall_angle_deg(M):
 def st1_prime(Rc):
     """St'1(Rc), eq. (55)."""
     r = o.real(Rc)
-    return o.select([r <= 1.3e5, r <= 4.0e5],
-                    [0.18 + 0.0 * Rc, 0.001756 * o.pow10(0.3931 * o.log10(Rc))],
-                    0.28 + 0.0 * Rc)
+    return o.piecewise([r <= 1.3e5, r <= 4.0e5],
+                       [lambda: 0.18 + 0.0 * Rc, lambda: 0.001756 * o.pow10(0.3931 * o.log10(Rc))],
+                       lambda: 0.28 + 0.0 * Rc)
 
 
 def st_peak_prime_ratio(alpha_deg):
@@ -439,29 +486,48 @@ def _g1(u, derivatives=True, scale=1.0, offset=0.0):
     The two outer branches are evaluated everywhere and the bands between the outer breakpoints
     (|u| < 0.224, a few bands) overwritten with the inner ones.
     """
-    u = _full(u, np.shape(offset))
+    setup = _g1_setup(u, np.shape(offset))
+    val = _g1_value(setup, scale, offset)
+    return val, (_g1_slope(setup) if derivatives else None)
+
+
+def _g1_setup(u, offset_shape=()):
+    """What the value and the slope of G1 share: sign(u) and the points between the breaks."""
+    u = _full(u, offset_shape)
     ur = np.real(u)
-    # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
-    # above the last (u > 0), are -39.8 |u| - 11.12.
-    sgn = np.sign(ur)
-    val = u * sgn
-    val *= -39.8 * scale
-    val = _in_place(np.add, val, -11.12 * scale + offset)
-    der = None
-    if derivatives:
-        der = sgn
-        der *= -39.8
     inner = np.flatnonzero((ur > _G1_BREAKS[0]) & (ur <= _G1_BREAKS[3]))
+    st = dict(u=u, sgn=np.sign(ur), inner=inner)
     if inner.size:
         ui, uri = u.take(inner), ur.take(inner)
         b1, b2 = uri <= _G1_BREAKS[1], uri <= _G1_BREAKS[2]
-        mid = ~b1 & b2
-        root = np.sqrt(np.where(mid, 2.484 - 506.25 * ui * ui, 1.0))
-        g_in = np.where(b1, 98.409 * ui + 2.0, np.where(b2, root - 5.076, -98.409 * ui + 2.0))
+        st.update(ui=ui, b1=b1, b2=b2,
+                  root=np.sqrt(np.where(~b1 & b2, 2.484 - 506.25 * ui * ui, 1.0)))
+    return st
+
+
+def _g1_value(st, scale=1.0, offset=0.0):
+    u = st["u"]
+    # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
+    # above the last (u > 0), are -39.8 |u| - 11.12.
+    val = u * st["sgn"]
+    val *= -39.8 * scale
+    val = _in_place(np.add, val, -11.12 * scale + offset)
+    inner = st["inner"]
+    if inner.size:
+        ui, b1, b2 = st["ui"], st["b1"], st["b2"]
+        g_in = np.where(b1, 98.409 * ui + 2.0,
+                        np.where(b2, st["root"] - 5.076, -98.409 * ui + 2.0))
         val.put(inner, scale * g_in + _broadcast_take(offset, u.shape, inner))
-        if derivatives:
-            der.put(inner, np.where(b1, 98.409, np.where(b2, -506.25 * ui / root, -98.409)))
-    return val, der
+    return val
+
+
+def _g1_slope(st):
+    der = -39.8 * st["sgn"]
+    inner = st["inner"]
+    if inner.size:
+        ui, b1, b2 = st["ui"], st["b1"], st["b2"]
+        der.put(inner, np.where(b1, 98.409, np.where(b2, -506.25 * ui / st["root"], -98.409)))
+    return der
 
 
 def g1(e):
@@ -472,16 +538,18 @@ def g1(e):
 def rc0(alpha_deg):
     """(Rc)_0(alpha*), eq. (59)."""
     a = alpha_deg
-    return o.where(o.real(a) <= 3.0, o.pow10(0.215 * a + 4.978), o.pow10(0.120 * a + 5.263))
+    return o.piecewise([o.real(a) <= 3.0], [lambda: o.pow10(0.215 * a + 4.978)],
+                       lambda: o.pow10(0.120 * a + 5.263))
 
 
 def g2(d):
     """G2(Rc/(Rc)_0) [dB], eq. (58)."""
     dr = o.real(d)
     ld = o.log10(d)
-    return o.select([dr <= 0.3237, dr <= 0.5689, dr <= 1.7579, dr <= 3.0889],
-                    [77.852 * ld + 15.328, 65.188 * ld + 9.125, -114.052 * ld * ld,
-                     -65.188 * ld + 9.125], -77.852 * ld + 15.328)
+    return o.piecewise([dr <= 0.3237, dr <= 0.5689, dr <= 1.7579, dr <= 3.0889],
+                       [lambda: 77.852 * ld + 15.328, lambda: 65.188 * ld + 9.125,
+                        lambda: -114.052 * ld * ld, lambda: -65.188 * ld + 9.125],
+                       lambda: -77.852 * ld + 15.328)
 
 
 def g3(alpha_deg):
@@ -584,11 +652,11 @@ class Mechanism:
     low_directivity: object = False
 
 
-def _shape_eval(shape, u, params, derivatives=True, scale=1.0, offset=0.0):
+def _shape_eval(shape, u, params, derivatives=True, scale=1.0, offset=0.0, overwrite_u=False):
     """``scale`` S + ``offset``, dS/du and dS/d(params) of a named band shape S (``params``
-    plain arrays; ``offset`` broadcasts against ``u``)."""
+    plain arrays; ``offset`` broadcasts against ``u``; ``overwrite_u``: ``u`` is scratch)."""
     if shape in ("A", "B"):
-        v, du, dr = _shape_ab(u, params[0], shape, derivatives, scale, offset)
+        v, du, dr = _shape_ab(u, params[0], shape, derivatives, scale, offset, overwrite_u)
         return v, du, (dr,)
     if shape == "A|B":  # per source: A (stall) or B; mask in params[2]
         va, da, dra = _shape_ab(u, params[0], "A", derivatives, scale, offset)
@@ -650,14 +718,14 @@ def source_mechanisms(U, alpha_deg, chord, span, c0, nu, amp_h, amp_l, *,
                                       (ratio_a,), attached)
     k_2 = k_1 + k2_minus_k1(alpha_deg, M)
     # Stall (eq. 28): D_l instead of D_h and A' (A at 3 Rc) instead of B.
-    sep_level = o.where(stalled, 10.0 * o.log10(bl.delta_star_s * base * amp_l), 10.0 * log_s)
-    ratio_stall = a_ratio(3.0 * Rc)
+    sep_level = o.piecewise([stalled], [lambda: 10.0 * o.log10(bl.delta_star_s * base * amp_l)],
+                            lambda: 10.0 * log_s)
     if not np.any(stalled):
         sep_shape, sep_params = "B", (ratio_b,)
     elif np.all(stalled):
-        sep_shape, sep_params = "A", (ratio_stall,)
+        sep_shape, sep_params = "A", (a_ratio(3.0 * Rc),)
     else:
-        sep_shape, sep_params = "A|B", (ratio_stall, ratio_b, stalled)
+        sep_shape, sep_params = "A|B", (a_ratio(3.0 * Rc), ratio_b, stalled)
     out["separation"] = Mechanism(sep_level + k_2, o.log10(st_2) + lf_s, sep_shape, sep_params,
                                   True, stalled)
     if boundary_layer == "untripped":
@@ -719,7 +787,7 @@ def _in_place(ufunc, a, b):
 
 
 def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
-                      with_derivatives=False, log_scale=0.0):
+                      with_derivatives=False, log_scale=0.0, state=None):
     """Mean-square pressure [Pa^2] of one mechanism in the bands at log10 f.
 
     ``log_f`` broadcasts against the per-source arrays with a trailing band axis. ``amp_h``,
@@ -732,24 +800,66 @@ def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
     param_terms pairs (ms dS/d param, param dual): with k = ln(10)/10,
     d ms = k ms d level - k ms_su (d log_peak + d log_doppler) + k sum (ms dS/dp) d p, and
     ms is d ms / d ln(amp) and d ms / d log_scale.
+
+    ``state`` (a dict) carries the forward evaluation to the derivative one at the same
+    inputs: a call without derivatives fills it (ms and the shape's setup); a call with
+    derivatives and a filled ``state`` reuses them instead of evaluating the values again.
+    The caller guarantees the inputs are the same, and uses a filled state once.
     """
     plain = [o.value(p) if isinstance(p, o.Dual) else p for p in mech.params]
-    u = log_f - (o.value(mech.log_peak) + log_doppler)
-    amp = np.where(mech.low_directivity, amp_l, amp_h) if np.any(mech.low_directivity) else amp_h
-    # Everything per source first (level, amplitude, on/off): the shape returns the exponent
-    # k S + per_source, and one exponential per band follows.
-    with np.errstate(divide="ignore"):
-        per_source = (LEVEL_TO_LN * o.value(mech.level) + np.log((P_REF * P_REF) * amp)
-                      + log_scale)
-    if not (isinstance(mech.on, bool) and mech.on):
-        per_source = np.where(mech.on, per_source, -np.inf)
-    ms, s_u, s_p = _shape_eval(mech.shape, u, plain, with_derivatives, LEVEL_TO_LN, per_source)
-    ms = np.exp(ms, out=ms) if isinstance(ms, np.ndarray) and ms.flags.writeable else np.exp(ms)
-    if not with_derivatives:
-        return ms
-    terms = [(ms * coef, p) for coef, p in zip(s_p, mech.params)
+    if with_derivatives and state:
+        ms, setup = state["ms"], state["setup"]
+    else:
+        u = log_f - (o.value(mech.log_peak) + log_doppler)
+        amp = (np.where(mech.low_directivity, amp_l, amp_h) if np.any(mech.low_directivity)
+               else amp_h)
+        # Everything per source first (level, amplitude, on/off): the shape returns the
+        # exponent k S + per_source, and one exponential per band follows.
+        with np.errstate(divide="ignore"):
+            per_source = (LEVEL_TO_LN * o.value(mech.level) + np.log((P_REF * P_REF) * amp)
+                          + log_scale)
+        if not (isinstance(mech.on, bool) and mech.on):
+            per_source = np.where(mech.on, per_source, -np.inf)
+        setup = _shape_setup(mech.shape, u, plain, np.shape(per_source))
+        ms = _shape_value(mech.shape, setup, plain, LEVEL_TO_LN, per_source)
+        ms = np.exp(ms, out=ms) if isinstance(ms, np.ndarray) and ms.flags.writeable else np.exp(ms)
+        if not with_derivatives:
+            if state is not None:
+                state.update(ms=ms, setup=setup)
+            return ms
+    s_u, s_p = _shape_derivatives(mech.shape, setup, plain)
+    # (The derivatives are fresh arrays: the products are formed in place.)
+    terms = [(_in_place(np.multiply, coef, ms), p) for coef, p in zip(s_p, mech.params)
              if coef is not None and isinstance(p, o.Dual)]
     return ms, _in_place(np.multiply, s_u, ms), terms
+
+
+def _shape_setup(shape, u, params, offset_shape):
+    """Shared part of a band shape's value and derivatives (``u`` is the caller's scratch)."""
+    if shape in ("A", "B"):
+        return _ab_setup(u, params[0], shape, offset_shape, overwrite_u=True)
+    if shape == "G1":
+        return _g1_setup(u, offset_shape)
+    return dict(u=u)
+
+
+def _shape_value(shape, setup, params, scale, offset):
+    """``scale`` S + ``offset`` from :func:`_shape_setup`."""
+    if shape in ("A", "B"):
+        return _ab_value(setup, scale, offset)
+    if shape == "G1":
+        return _g1_value(setup, scale, offset)
+    return _shape_eval(shape, setup["u"], params, False, scale, offset)[0]
+
+
+def _shape_derivatives(shape, setup, params):
+    """(dS/du, dS/d(params)) from :func:`_shape_setup` after :func:`_shape_value`."""
+    if shape in ("A", "B"):
+        der, span = _ab_derivatives(setup)
+        return der, (span,)
+    if shape == "G1":
+        return _g1_slope(setup), ()
+    return _shape_eval(shape, setup["u"], params, True)[1:]
 
 
 def level_db(ms):

@@ -74,6 +74,33 @@ def _tip_slice(x):
     return np.asarray(x)[..., -1:, :]
 
 
+def _contract_sources(coef, grad):
+    """sum over blades and stations of coef (nn, no, B, N, ne, nb) x grad (k, ...B, N, ne, 1):
+    (k, nn, no, ne, nb), as one batched matrix product over (node, observer, element)."""
+    nn, no, B, N, ne, nb = coef.shape
+    k = grad.shape[0]
+    g = np.broadcast_to(grad, (k, nn, no, B, N, ne, 1)).reshape(k, nn, no, B * N, ne)
+    c = coef.reshape(nn, no, B * N, ne, nb)
+    # (nn, no, ne, k, S) @ (nn, no, ne, S, nb) -> (nn, no, ne, k, nb)
+    out = np.matmul(g.transpose(1, 2, 4, 0, 3), c.transpose(0, 1, 3, 2, 4))
+    return out.transpose(3, 0, 1, 2, 4)
+
+
+def _accumulate(acc, i, x):
+    """acc[i] += x, taking ``x`` over (no copy) as the first term: ``x`` is not used after."""
+    if np.isscalar(acc[i]):
+        acc[i] = x
+    else:
+        acc[i] = _in_place_add(acc[i], x)
+
+
+def _in_place_add(a, b):
+    if np.can_cast(np.result_type(a, b), a.dtype) and np.shape(b) == a.shape:
+        a += b
+        return a
+    return a + b
+
+
 def _sum_stations(x):
     """Sum over the station axis (axis 3 of the source layout), keeping it."""
     if isinstance(x, o.Dual):
@@ -356,19 +383,27 @@ def _layout(inputs, seeded=False):
 CHUNK_SOURCE_BANDS = 2 ** 18
 
 
-def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, **kwargs):
+def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None, **kwargs):
     """Time-averaged band mean squares [Pa^2] of the rotor at each node and observer.
 
     Chunked front end of :func:`_rotor_broadband_block` (same arguments and results): blocks of
     nodes and observers of at most :data:`CHUNK_SOURCE_BANDS` source-bands each.
+
+    ``state`` (a list, optional) lets a derivative call reuse the band values of the forward
+    call just before it at the same inputs: a call without derivatives fills it, the next call
+    with derivatives consumes it (the caller checks the inputs are unchanged). Only a problem
+    that fits in one block is kept (at most a few times :data:`CHUNK_SOURCE_BANDS` values per
+    mechanism, some tens of MB); larger ones are evaluated again, block by block.
     """
+    if state is not None and not kwargs.get("with_derivatives", False):
+        state.clear()
     nn = np.shape(inputs["radii"])[0]
     no = np.shape(inputs["observer_position"])[1]
     per_pair = num_blades * num_azimuths * np.shape(inputs["radii"])[1] * np.size(frequencies)
     pairs = max(1, CHUNK_SOURCE_BANDS // per_pair)
     if nn * no <= pairs:
         return _rotor_broadband_block(inputs, frequencies, num_blades=num_blades,
-                                      num_azimuths=num_azimuths, **kwargs)
+                                      num_azimuths=num_azimuths, state=state, **kwargs)
     obs_step = min(no, pairs)
     node_step = max(1, pairs // no)
     blocks = []
@@ -391,7 +426,8 @@ def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, **kwargs):
 
 def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
                            observer_motion="with_hub", boundary_layer="untripped", h=0.0,
-                           psi_deg=14.0, tip=None, zero_lift_alpha=0.0, with_derivatives=False):
+                           psi_deg=14.0, tip=None, zero_lift_alpha=0.0, with_derivatives=False,
+                           state=None):
     """Time-averaged band mean squares [Pa^2] of the rotor at each node and observer.
 
     Parameters
@@ -447,13 +483,22 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     # The time weight enters every band mean square as a factor: ln w joins the per-source
     # exponent, so the sums over blades and stations are plain sums.
     ln_w = np.log(w)
+    # One forward state per mechanism (see band_mean_squares): filled by a call without
+    # derivatives, reused (once) by the next call with them.
+    states = iter(state) if (state and with_derivatives) else None
     if not with_derivatives:
+        if state is not None:
+            state.clear()
         total = 0.0
         for group, el in parts:
             g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
                           log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
             for m in group:
-                total = total + band_mean_squares(m, log_f, **g_args).sum(axis=(2, 3, 4))
+                st = None if state is None else {}
+                total = total + band_mean_squares(m, log_f, state=st,
+                                                  **g_args).sum(axis=(2, 3, 4))
+                if state is not None:
+                    state.append(st)
         return factor * total
 
     ns = len(SEEDS)
@@ -482,7 +527,9 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
             return g * (scale * source_sum.sum(axis=(2, 3)))[None]
 
         for m in group:
-            ms, ms_su, terms = band_mean_squares(m, log_f, with_derivatives=True, **g_args)
+            ms, ms_su, terms = band_mean_squares(
+                m, log_f, with_derivatives=True, state=None if states is None else next(states),
+                **g_args)
             s_ms = ms.sum(axis=(2, 3))
             total = total + s_ms.sum(axis=2)
             if isinstance(m.level, o.Dual):
@@ -494,17 +541,17 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
                 Jel += element_term(coef, dual, k_ln)
             low = m.low_directivity
             if np.any(low):
-                acc[1] = acc[1] + np.where(low, ms, 0.0)
-                acc[0] = acc[0] + np.where(low, 0.0, ms)
+                _accumulate(acc, 1, np.where(low, ms, 0.0))
+                _accumulate(acc, 0, np.where(low, 0.0, ms))
             else:
-                acc[0] = acc[0] + ms
-            acc[2] = acc[2] + ms_su
+                _accumulate(acc, 0, ms)
+            _accumulate(acc, 2, ms_su)
         Gel = G[:, :, :, el, :]
         for coef, grad in zip(acc, geo_grads):
-            if np.isscalar(coef):
-                continue
-            g = np.broadcast_to(grad[..., el, :], (ng,) + coef.shape[:-1] + (1,))[..., 0]
-            Gel += np.einsum("noBjeb,knoBje->knoeb", coef, g, optimize=True)
+            if not np.isscalar(coef):
+                Gel += _contract_sources(coef, grad[..., el, :])
+    if state:
+        state.clear()  # used once: the derivative pass above wrote into its arrays
     # Geometry seeds -> component inputs: theta = alpha + phi; U from the loads (its 17-seed
     # gradient per element); the rest are inputs themselves.
     slot = {name: i for i, name in enumerate(SEEDS)}

@@ -140,23 +140,42 @@ class RotorBroadbandComp(om.ExplicitComponent):
                     tip=None if o["tip"] == "none" else o["tip"],
                     zero_lift_alpha=float(o["zero_lift_alpha"]))
 
-    def _kernel_inputs(self, inputs):
+    def _kernel_inputs(self, inputs, check=True):
         d = {name: inputs[name] for name in STATION_INPUTS + NODE_INPUTS}
         d["observer_position"] = inputs["observer_position"]
-        check_rotor_inputs(d, self.options["zero_lift_alpha"], where=self.msginfo)
+        if check:
+            check_rotor_inputs(d, self.options["zero_lift_alpha"], where=self.msginfo)
         return d
 
     def compute(self, inputs, outputs):
-        ms = rotor_broadband(self._kernel_inputs(inputs), self.frequencies,
+        kernel_inputs = self._kernel_inputs(inputs)
+        # The band values of this evaluation, for compute_partials at the same inputs (the
+        # usual run_model -> compute_totals sequence): see rotor_broadband's ``state``.
+        self._forward = ({k: np.array(v) for k, v in kernel_inputs.items()}, [])
+        ms = rotor_broadband(kernel_inputs, self.frequencies, state=self._forward[1],
                              **self._kernel_kwargs())
         outputs["spl_broadband"] = _DB10 * np.log((ms + MS_FLOOR) / P_REF ** 2)
         outputs["oaspl_broadband"] = _DB10 * np.log((ms.sum(axis=-1) + MS_FLOOR) / P_REF ** 2)
         outputs["oaspl_a_broadband"] = _DB10 * np.log(
             ((ms * self._a_weight).sum(axis=-1) + MS_FLOOR) / P_REF ** 2)
 
+    def _forward_state(self, kernel_inputs):
+        """The last compute's band values if it ran at these inputs (used once), else None."""
+        forward, self._forward = getattr(self, "_forward", None), None
+        if forward is None:
+            return None
+        kept, state = forward
+        same = all(np.array_equal(kept[k], kernel_inputs[k]) for k in kept)
+        return state if same else None
+
     def compute_partials(self, inputs, partials):
-        ms, jac = rotor_broadband(self._kernel_inputs(inputs), self.frequencies,
-                                  with_derivatives=True, **self._kernel_kwargs())
+        kernel_inputs = self._kernel_inputs(inputs, check=False)
+        state = self._forward_state(kernel_inputs)
+        if state is None:  # (otherwise compute checked these very inputs)
+            check_rotor_inputs(kernel_inputs, self.options["zero_lift_alpha"],
+                               where=self.msginfo)
+        ms, jac = rotor_broadband(kernel_inputs, self.frequencies, with_derivatives=True,
+                                  state=state, **self._kernel_kwargs())
         d_spl = _DB10 / (ms + MS_FLOOR)  # (nn, no, nb)
         d_oa = _DB10 / (ms.sum(axis=-1) + MS_FLOOR)
         d_oaa = _DB10 / ((ms * self._a_weight).sum(axis=-1) + MS_FLOOR)
