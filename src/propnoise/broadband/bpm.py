@@ -496,7 +496,8 @@ def _g1_setup(u, offset_shape=()):
     u = _full(u, offset_shape)
     ur = np.real(u)
     inner = np.flatnonzero((ur > _G1_BREAKS[0]) & (ur <= _G1_BREAKS[3]))
-    st = dict(u=u, sgn=np.sign(ur), inner=inner)
+    # (|u| by the sign of the real part for complex u, and for the slope: made when needed)
+    st = dict(u=u, sgn=np.sign(ur) if np.iscomplexobj(u) else None, inner=inner)
     if inner.size:
         ui, uri = u.take(inner), ur.take(inner)
         b1, b2 = uri <= _G1_BREAKS[1], uri <= _G1_BREAKS[2]
@@ -509,7 +510,7 @@ def _g1_value(st, scale=1.0, offset=0.0):
     u = st["u"]
     # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
     # above the last (u > 0), are -39.8 |u| - 11.12.
-    val = u * st["sgn"]
+    val = np.abs(u) if st["sgn"] is None else u * st["sgn"]
     val *= -39.8 * scale
     val = _in_place(np.add, val, -11.12 * scale + offset)
     inner = st["inner"]
@@ -522,7 +523,7 @@ def _g1_value(st, scale=1.0, offset=0.0):
 
 
 def _g1_slope(st):
-    der = -39.8 * st["sgn"]
+    der = -39.8 * (np.sign(st["u"]) if st["sgn"] is None else st["sgn"])
     inner = st["inner"]
     if inner.size:
         ui, b1, b2 = st["ui"], st["b1"], st["b2"]

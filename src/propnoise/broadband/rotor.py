@@ -108,8 +108,27 @@ def _sum_stations(x):
     return x.sum(axis=3, keepdims=True)
 
 
+def _rotor_inputs_ok(inputs, zero_lift_alpha):
+    """True when every check of :func:`check_rotor_inputs` passes (a few whole-array tests)."""
+    with np.errstate(invalid="ignore"):
+        geometry = np.real(np.array([inputs[n] for n in ("radii", "dradii", "chord")]))
+        others = np.real(np.array([inputs[n] for n in ("alpha", "phi", "Np", "Tp", "cl", "cd")]))
+        node = np.real(np.array([inputs[n] for n in ("omega", "c0", "rho", "mu")]))
+        v = np.real(np.asarray(inputs["v"]))
+        obs = np.real(np.asarray(inputs["observer_position"]))
+        ok = (geometry.min() > 0.0 and node.min() > 0.0 and v.min() >= 0.0
+              and np.isfinite(geometry.max() + others.sum() + node.max() + v.max() + obs.sum()))
+        if not ok:
+            return False
+        alpha_star = np.abs(others[0] - zero_lift_alpha).max()
+        loads = np.hypot(others[2], others[3]).min()
+    return bool(alpha_star <= np.deg2rad(ALPHA_STAR_MAX_DEG) and loads > 0.0)
+
+
 def check_rotor_inputs(inputs, zero_lift_alpha=0.0, where=""):
     """Clear errors for bad rotor inputs (InputRangeError naming the input and the index)."""
+    if _rotor_inputs_ok(inputs, zero_lift_alpha):
+        return
     ax2 = ("node", "station")
     for name in ("radii", "dradii", "chord"):
         check_bound(name, inputs[name], lower=0.0, units="m", where=where, axes=ax2)
@@ -345,8 +364,12 @@ def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
     ln_w = (weight * lnd).sum(axis=4, keepdims=True) - lnd  # station axis of the stack
     grads = []
     for g_amp, amp in ((g_lnh, amp_h), (g_lnl, amp_l)):
+        grad = _stack(g_amp, shape, ng, dtype)
         on = np.real(amp) > 0.0
-        grads.append(np.where(on, _stack(g_amp, shape, ng, dtype), 0.0) + ln_w)
+        if not on.all():
+            grad = np.where(on, grad, 0.0)
+        grad += ln_w
+        grads.append(grad)
     grads.append(lnd / np.log(10.0))
     return geo, grads
 

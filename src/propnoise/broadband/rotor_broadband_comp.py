@@ -180,12 +180,14 @@ class RotorBroadbandComp(om.ExplicitComponent):
         d_oa = _DB10 / (ms.sum(axis=-1) + MS_FLOOR)
         d_oaa = _DB10 / ((ms * self._a_weight).sum(axis=-1) + MS_FLOOR)
         aw = self._a_weight
+        j = jac["station"]  # (9, nn, no, nr, nb)
+        spl = np.swapaxes(j, 3, 4) * d_spl[None, ..., None]
+        oa = j.sum(axis=-1) * d_oa[None, ..., None]
+        oaa = (j @ aw) * d_oaa[None, ..., None]
         for k, name in enumerate(STATION_INPUTS):
-            j = jac["station"][k]  # (nn, no, nr, nb)
-            partials["spl_broadband", name] = (np.swapaxes(j, 2, 3) * d_spl[..., None]).ravel()
-            partials["oaspl_broadband", name] = (j.sum(axis=-1) * d_oa[..., None]).ravel()
-            partials["oaspl_a_broadband", name] = ((j * aw).sum(axis=-1)
-                                                   * d_oaa[..., None]).ravel()
+            partials["spl_broadband", name] = spl[k].ravel()
+            partials["oaspl_broadband", name] = oa[k].ravel()
+            partials["oaspl_a_broadband", name] = oaa[k].ravel()
         for k, name in enumerate(NODE_INPUTS):
             j = jac["node"][k]  # (nn, no, nb)
             partials["spl_broadband", name] = (j * d_spl).ravel()
