@@ -13,7 +13,7 @@ from propnoise.bemt._dual import Dual, sqrt, value, where
 LN10 = np.log(10.0)
 
 __all__ = ["Dual", "LN10", "value", "real", "log10", "pow10", "absolute", "sign", "sqrt",
-           "where", "select", "piecewise"]
+           "where", "select", "piecewise", "Workspace"]
 
 
 def real(x):
@@ -71,3 +71,32 @@ def piecewise(conditions, branches, default):
     for i in reversed(used[:-1]):
         out = where(picks[i], choices[i](), out)
     return out
+
+
+class Workspace:
+    """Scratch arrays kept between calls, by name, shape and dtype.
+
+    The rotor band stage's large per-(source, band) arrays come from here when a component
+    evaluates the same problem again and again (an optimizer's iterations), instead of fresh
+    allocations each time: fresh memory costs a page fault per 4 kB on first touch, about as
+    much as the arithmetic on it. ``part(prefix)`` is the ``work(name, shape, dtype)`` callable
+    of one user (one mechanism), whose arrays stay valid until that user asks again.
+    """
+
+    def __init__(self):
+        self._arrays = {}
+
+    def array(self, key, shape, dtype):
+        shape, dtype = tuple(shape), np.dtype(dtype)
+        arr = self._arrays.get(key)
+        if arr is None or arr.shape != shape or arr.dtype != dtype:
+            arr = self._arrays[key] = np.empty(shape, dtype)
+        return arr
+
+    def part(self, prefix):
+        def work(name, shape, dtype):
+            return self.array((prefix, name), shape, dtype)
+        return work
+
+    def clear(self):
+        self._arrays.clear()

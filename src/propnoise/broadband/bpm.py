@@ -312,9 +312,13 @@ def _broadcast_take(x, shape, flat):
     return x.ravel().take(idx)
 
 
-def _horner(coefs, a):
-    """sum_i coefs[i] a^(n-i) (highest power first), in place on one new array."""
-    out = np.multiply(coefs[0], a, dtype=np.result_type(a, *coefs))
+def _horner(coefs, a, out=None):
+    """sum_i coefs[i] a^(n-i) (highest power first), in place on one array (``out``, a scratch
+    array of a's shape and the result's dtype, or a new one)."""
+    dtype = np.result_type(a, *coefs)
+    if out is None or out.dtype != dtype or out.shape != np.shape(a):
+        out = None
+    out = np.multiply(coefs[0], a, dtype=dtype, out=out)
     for c in coefs[1:-1]:
         out += c
         out *= a
@@ -374,12 +378,13 @@ def _ab_coefficients(st):
     return cmin, cmax, diff, [cubic_min[i] + st["ratio"] * diff[i] for i in range(4)]
 
 
-def _ab_value(st, scale=1.0, offset=0.0):
+def _ab_value(st, scale=1.0, offset=0.0, work=None):
     """``scale`` F + ``offset`` from :func:`_ab_setup` (keeps the near-peak curve values)."""
     cmin, cmax, _, (k3, k2, k1, k0) = _ab_coefficients(st)
     # Per-source coefficients (small arrays) first, then one in-place Horner.
     a = st["a"]
-    val = _horner((scale * k3, scale * k2, scale * k1, scale * k0 + offset), a)
+    val = _horner((scale * k3, scale * k2, scale * k1, scale * k0 + offset), a,
+                  _scratch(work, "value", a))
     inner = st["inner"]
     if inner.size:
         vmin = _ab_curve(st["ai"], st["ari"], st["root"], cmin, False)[0]
@@ -390,12 +395,12 @@ def _ab_value(st, scale=1.0, offset=0.0):
     return val
 
 
-def _ab_derivatives(st):
+def _ab_derivatives(st, work=None):
     """dF/du and dF/d(ratio) from :func:`_ab_setup` and :func:`_ab_value`."""
     cmin, cmax, diff, (k3, k2, k1, _) = _ab_coefficients(st)
     a = st["a"]
-    der = _horner((3.0 * k3, 2.0 * k2, k1), a)
-    span = _horner(diff, a)
+    der = _horner((3.0 * k3, 2.0 * k2, k1), a, _scratch(work, "slope", a))
+    span = _horner(diff, a, _scratch(work, "span", a))
     inner = st["inner"]
     if inner.size:
         dmin = _ab_curve_slope(st["ai"], st["ari"], st["root"], cmin)
@@ -506,11 +511,12 @@ def _g1_setup(u, offset_shape=()):
     return st
 
 
-def _g1_value(st, scale=1.0, offset=0.0):
+def _g1_value(st, scale=1.0, offset=0.0, work=None):
     u = st["u"]
     # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
     # above the last (u > 0), are -39.8 |u| - 11.12.
-    val = np.abs(u) if st["sgn"] is None else u * st["sgn"]
+    val = (np.abs(u, out=_scratch(work, "value", u)) if st["sgn"] is None
+           else u * st["sgn"])
     val *= -39.8 * scale
     val = _in_place(np.add, val, -11.12 * scale + offset)
     inner = st["inner"]
@@ -522,8 +528,12 @@ def _g1_value(st, scale=1.0, offset=0.0):
     return val
 
 
-def _g1_slope(st):
-    der = -39.8 * (np.sign(st["u"]) if st["sgn"] is None else st["sgn"])
+def _g1_slope(st, work=None):
+    if st["sgn"] is None:
+        der = np.sign(st["u"], out=_scratch(work, "slope", st["u"]))
+        der *= -39.8
+    else:
+        der = -39.8 * st["sgn"]
     inner = st["inner"]
     if inner.size:
         ui, b1, b2 = st["ui"], st["b1"], st["b2"]
@@ -778,6 +788,14 @@ def tip_mechanism(U, alpha_tip_deg, chord, c0, amp_h, tip="round", log_doppler=0
                      o.log10(u_max / ell) - 0.3 + log_doppler, "tip", (), on)  # eqs. (61), (62)
 
 
+def _scratch(work, name, like, shape=None, dtype=None):
+    """A scratch array from ``work`` (shaped and typed like ``like``), or None without one."""
+    if work is None:
+        return None
+    return work(name, np.shape(like) if shape is None else shape,
+                np.asarray(like).dtype if dtype is None else dtype)
+
+
 def _in_place(ufunc, a, b):
     """ufunc(a, b), written into ``a`` (a fresh array owned by the caller) when it fits."""
     if (isinstance(a, np.ndarray) and a.flags.writeable
@@ -788,7 +806,7 @@ def _in_place(ufunc, a, b):
 
 
 def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
-                      with_derivatives=False, log_scale=0.0, state=None):
+                      with_derivatives=False, log_scale=0.0, state=None, work=None):
     """Mean-square pressure [Pa^2] of one mechanism in the bands at log10 f.
 
     ``log_f`` broadcasts against the per-source arrays with a trailing band axis. ``amp_h``,
@@ -806,12 +824,19 @@ def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
     inputs: a call without derivatives fills it (ms and the shape's setup); a call with
     derivatives and a filled ``state`` reuses them instead of evaluating the values again.
     The caller guarantees the inputs are the same, and uses a filled state once.
+
+    ``work`` (optional, ``work(name, shape, dtype) -> array``) provides the large per-band
+    arrays (see :class:`propnoise.broadband._ops.Workspace`); the results then live in them
+    until the next call with the same ``work``.
     """
     plain = [o.value(p) if isinstance(p, o.Dual) else p for p in mech.params]
     if with_derivatives and state:
         ms, setup = state["ms"], state["setup"]
     else:
-        u = log_f - (o.value(mech.log_peak) + log_doppler)
+        x = o.value(mech.log_peak) + log_doppler
+        u = _scratch(work, "u", None, np.broadcast_shapes(np.shape(log_f), np.shape(x)),
+                     np.result_type(log_f, x))
+        u = np.subtract(log_f, x, out=u)
         amp = (np.where(mech.low_directivity, amp_l, amp_h) if np.any(mech.low_directivity)
                else amp_h)
         # Everything per source first (level, amplitude, on/off): the shape returns the
@@ -822,13 +847,13 @@ def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
         if not (isinstance(mech.on, bool) and mech.on):
             per_source = np.where(mech.on, per_source, -np.inf)
         setup = _shape_setup(mech.shape, u, plain, np.shape(per_source))
-        ms = _shape_value(mech.shape, setup, plain, LEVEL_TO_LN, per_source)
+        ms = _shape_value(mech.shape, setup, plain, LEVEL_TO_LN, per_source, work)
         ms = np.exp(ms, out=ms) if isinstance(ms, np.ndarray) and ms.flags.writeable else np.exp(ms)
         if not with_derivatives:
             if state is not None:
                 state.update(ms=ms, setup=setup)
             return ms
-    s_u, s_p = _shape_derivatives(mech.shape, setup, plain)
+    s_u, s_p = _shape_derivatives(mech.shape, setup, plain, work)
     # (The derivatives are fresh arrays: the products are formed in place.)
     terms = [(_in_place(np.multiply, coef, ms), p) for coef, p in zip(s_p, mech.params)
              if coef is not None and isinstance(p, o.Dual)]
@@ -844,22 +869,22 @@ def _shape_setup(shape, u, params, offset_shape):
     return dict(u=u)
 
 
-def _shape_value(shape, setup, params, scale, offset):
+def _shape_value(shape, setup, params, scale, offset, work=None):
     """``scale`` S + ``offset`` from :func:`_shape_setup`."""
     if shape in ("A", "B"):
-        return _ab_value(setup, scale, offset)
+        return _ab_value(setup, scale, offset, work)
     if shape == "G1":
-        return _g1_value(setup, scale, offset)
+        return _g1_value(setup, scale, offset, work)
     return _shape_eval(shape, setup["u"], params, False, scale, offset)[0]
 
 
-def _shape_derivatives(shape, setup, params):
+def _shape_derivatives(shape, setup, params, work=None):
     """(dS/du, dS/d(params)) from :func:`_shape_setup` after :func:`_shape_value`."""
     if shape in ("A", "B"):
-        der, span = _ab_derivatives(setup)
+        der, span = _ab_derivatives(setup, work)
         return der, (span,)
     if shape == "G1":
-        return _g1_slope(setup), ()
+        return _g1_slope(setup, work), ()
     return _shape_eval(shape, setup["u"], params, True)[1:]
 
 

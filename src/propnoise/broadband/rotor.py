@@ -406,7 +406,8 @@ def _layout(inputs, seeded=False):
 CHUNK_SOURCE_BANDS = 2 ** 18
 
 
-def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None, **kwargs):
+def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None,
+                    workspace=None, **kwargs):
     """Time-averaged band mean squares [Pa^2] of the rotor at each node and observer.
 
     Chunked front end of :func:`_rotor_broadband_block` (same arguments and results): blocks of
@@ -417,6 +418,9 @@ def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None
     with derivatives consumes it (the caller checks the inputs are unchanged). Only a problem
     that fits in one block is kept (at most a few times :data:`CHUNK_SOURCE_BANDS` values per
     mechanism, some tens of MB); larger ones are evaluated again, block by block.
+
+    ``workspace`` (a :class:`propnoise.broadband._ops.Workspace`, optional) keeps the large
+    band arrays of a one-block problem between calls (same bound); larger problems allocate.
     """
     if state is not None and not kwargs.get("with_derivatives", False):
         state.clear()
@@ -426,7 +430,8 @@ def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None
     pairs = max(1, CHUNK_SOURCE_BANDS // per_pair)
     if nn * no <= pairs:
         return _rotor_broadband_block(inputs, frequencies, num_blades=num_blades,
-                                      num_azimuths=num_azimuths, state=state, **kwargs)
+                                      num_azimuths=num_azimuths, state=state,
+                                      workspace=workspace, **kwargs)
     obs_step = min(no, pairs)
     node_step = max(1, pairs // no)
     blocks = []
@@ -450,7 +455,7 @@ def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None
 def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
                            observer_motion="with_hub", boundary_layer="untripped", h=0.0,
                            psi_deg=14.0, tip=None, zero_lift_alpha=0.0, with_derivatives=False,
-                           state=None):
+                           state=None, workspace=None):
     """Time-averaged band mean squares [Pa^2] of the rotor at each node and observer.
 
     Parameters
@@ -509,17 +514,22 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     # One forward state per mechanism (see band_mean_squares): filled by a call without
     # derivatives, reused (once) by the next call with them.
     states = iter(state) if (state and with_derivatives) else None
+    # Scratch arrays per mechanism (the same ones in the forward and the derivative pass, so
+    # that a forward state's arrays are the ones its derivative pass continues from).
+    works = (lambda i: None) if workspace is None else workspace.part
     if not with_derivatives:
         if state is not None:
             state.clear()
         total = 0.0
+        next_mech = 0
         for group, el in parts:
             g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
                           log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
             for m in group:
                 st = None if state is None else {}
-                total = total + band_mean_squares(m, log_f, state=st,
+                total = total + band_mean_squares(m, log_f, state=st, work=works(next_mech),
                                                   **g_args).sum(axis=(2, 3, 4))
+                next_mech += 1
                 if state is not None:
                     state.append(st)
         return factor * total
@@ -536,6 +546,7 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     geo_grads[2] = (-LEVEL_TO_LN) * geo_grads[2]
     total = 0.0
     k_ln = LEVEL_TO_LN
+    next_mech = 0
     for group, el in parts:
         ne = nr if el == slice(None) else 1
         g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
@@ -552,7 +563,8 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
         for m in group:
             ms, ms_su, terms = band_mean_squares(
                 m, log_f, with_derivatives=True, state=None if states is None else next(states),
-                **g_args)
+                work=works(next_mech), **g_args)
+            next_mech += 1
             s_ms = ms.sum(axis=(2, 3))
             total = total + s_ms.sum(axis=2)
             if isinstance(m.level, o.Dual):

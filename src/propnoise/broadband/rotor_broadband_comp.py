@@ -9,6 +9,7 @@ from propnoise.options import (OBSERVER_MOTIONS, declare_choice, declare_count,
 
 from .bands import declare_band_range, mid_frequencies_from_options
 from .bpm import BOUNDARY_LAYERS, P_REF
+from ._ops import Workspace
 from .rotor import NODE_INPUTS, STATION_INPUTS, check_rotor_inputs, rotor_broadband
 
 #: Floor added to band mean squares before taking levels [Pa^2] (-146 dB; as the tonal levels).
@@ -85,6 +86,9 @@ class RotorBroadbandComp(om.ExplicitComponent):
         o = self.options
         nn, nr, no = o["num_nodes"], o["num_radial"], o["num_observers"]
         self.frequencies = mid_frequencies_from_options(o)
+        # Band arrays reused from one evaluation to the next (see rotor_broadband).
+        self._workspace = Workspace()
+        self._forward = None
         nb = self.frequencies.size
         self._a_weight = 10.0 ** (a_weighting_db(self.frequencies) / 10.0)
         for name in STATION_INPUTS:
@@ -153,7 +157,7 @@ class RotorBroadbandComp(om.ExplicitComponent):
         # usual run_model -> compute_totals sequence): see rotor_broadband's ``state``.
         self._forward = ({k: np.array(v) for k, v in kernel_inputs.items()}, [])
         ms = rotor_broadband(kernel_inputs, self.frequencies, state=self._forward[1],
-                             **self._kernel_kwargs())
+                             workspace=self._workspace, **self._kernel_kwargs())
         outputs["spl_broadband"] = _DB10 * np.log((ms + MS_FLOOR) / P_REF ** 2)
         outputs["oaspl_broadband"] = _DB10 * np.log((ms.sum(axis=-1) + MS_FLOOR) / P_REF ** 2)
         outputs["oaspl_a_broadband"] = _DB10 * np.log(
@@ -161,7 +165,7 @@ class RotorBroadbandComp(om.ExplicitComponent):
 
     def _forward_state(self, kernel_inputs):
         """The last compute's band values if it ran at these inputs (used once), else None."""
-        forward, self._forward = getattr(self, "_forward", None), None
+        forward, self._forward = self._forward, None
         if forward is None:
             return None
         kept, state = forward
@@ -175,7 +179,8 @@ class RotorBroadbandComp(om.ExplicitComponent):
             check_rotor_inputs(kernel_inputs, self.options["zero_lift_alpha"],
                                where=self.msginfo)
         ms, jac = rotor_broadband(kernel_inputs, self.frequencies, with_derivatives=True,
-                                  state=state, **self._kernel_kwargs())
+                                  state=state, workspace=self._workspace,
+                                  **self._kernel_kwargs())
         d_spl = _DB10 / (ms + MS_FLOOR)  # (nn, no, nb)
         d_oa = _DB10 / (ms.sum(axis=-1) + MS_FLOOR)
         d_oaa = _DB10 / ((ms * self._a_weight).sum(axis=-1) + MS_FLOOR)
