@@ -186,10 +186,13 @@ def test_partials_complex_step(motion, opts):
     assert_check_partials(data, atol=1e-9, rtol=1e-8)
 
 
-def test_stalled_sections_partials():
+@pytest.mark.parametrize("opts", [{}, dict(trailing_edge_thickness=5e-4)])
+def test_stalled_sections_partials(opts):
     # alpha* beyond the switch angle at some stations: TBL-TE off there, stall form of the
-    # separation term (D_l, A at 3 Rc); the derivatives stay exact on each side.
-    prob = build()
+    # separation term (D_l, A at 3 Rc); the derivatives stay exact on each side. With a blunt
+    # trailing edge the stalled section's thick boundary layer gives h / delta* <= 0.02, where
+    # the bluntness shape's slope m is 0 (its eta0 once had a NaN derivative there).
+    prob = build(**opts)
     alpha = prob.get_val("alpha")
     alpha[:, -1] = np.deg2rad(16.0)
     prob.set_val("alpha", alpha)

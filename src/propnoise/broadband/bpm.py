@@ -597,7 +597,9 @@ def _g5_params(z):
     m = o.select([zr <= 0.02, zr <= 0.5, zr <= 0.62, zr <= 1.15, zr <= 1.2],
                  [0.0 * z, 68.724 * z - 1.35, 308.475 * z - 121.23, 224.811 * z - 69.35,
                   1583.28 * z - 1631.59], 268.344 + 0.0 * z)
-    eta0 = -o.sqrt(m * m * mu ** 4 / (6.25 + m * m * mu * mu))
+    # eta0 = -sqrt(m^2 mu^4 / (6.25 + m^2 mu^2)), written with |m| outside the root so that
+    # its derivative stays finite where m = 0 (thin trailing edges, z <= 0.02).
+    eta0 = -o.absolute(m) * mu * mu / o.sqrt(6.25 + m * m * mu * mu)
     ratio = eta0 / mu
     k = 2.5 * o.sqrt(1.0 - ratio * ratio) - 2.5 - m * eta0
     return mu, m, k, eta0
