@@ -236,8 +236,9 @@ def _lin(*terms):
     """Sum of coefficient x gradient terms; a gradient is a dict seed slot -> array."""
     out = {}
     for coef, grad in terms:
+        unit = isinstance(coef, float) and coef == 1.0
         for k, g in grad.items():
-            t = coef * g
+            t = g if unit else coef * g
             out[k] = out[k] + t if k in out else t
     return out
 
