@@ -12,12 +12,14 @@ item 7): run_model + compute_totals under 10 ms. Also timed: 33 stations, a mult
 blades, where the with_hub observer's symmetry lets the kernel compute one blade (exact); and
 24 stations, what the X-57 study uses.
 
-Times are best-of-repeats wall times in one run. Because the machine is shared, the same run
-also times the tonal model of the same case (PropellerNoiseGroup: ISA, BEMT, compact F1A with
-32 times and HarmonicsComp; run_model + compute_totals of oaspl_a w.r.t. chord and theta) and
-prints the ratio, which does not depend on the load. The scaling table varies elements,
-azimuths, observers and bands one at a time and divides by elements x azimuths x observers x
-bands: flat means linear cost.
+Times are best-of-repeats wall times in one run: ``run_model`` alone, and the pair
+``run_model`` + ``compute_totals`` that an optimizer's iteration makes (the component then
+reuses the run's band values for its partials); compute_totals is reported as the pair minus
+run_model. Because the machine may be shared, the same run also times the tonal model of the
+same case (PropellerNoiseGroup: ISA, BEMT, compact F1A with 32 times and HarmonicsComp;
+run_model + compute_totals of oaspl_a w.r.t. chord and theta) and prints the ratio, which
+depends less on the load. The scaling table varies elements, azimuths, observers and bands one
+at a time and divides by elements x azimuths x observers x bands: flat means linear cost.
 """
 
 import argparse
@@ -111,7 +113,10 @@ def measure(prob, repeats):
     iteration()
     t_run = best_of(prob.run_model, repeats)
     t_pair = best_of(iteration, repeats)
-    return t_run, t_pair - t_run
+    # compute_totals again at the same point: the run's band values are used up, so this is
+    # the partials evaluated from scratch.
+    t_fresh = best_of(lambda: prob.compute_totals(of=["oaspl_a_total"], wrt=wrt), repeats)
+    return t_run, t_pair - t_run, t_fresh
 
 
 def main():
@@ -127,11 +132,12 @@ def main():
                          repeats))
     print(f"tonal model (BEMT + F1A + harmonics), same case: {1e3 * t_tonal:7.2f} ms")
     for naz in (32, 33, 24):
-        t_run, t_tot = measure(make_problem(num_azimuths=naz), repeats)
+        t_run, t_tot, t_fresh = measure(make_problem(num_azimuths=naz), repeats)
         print(f"X-57 case: 15 elements x 3 blades x {naz} azimuths, 1 observer, 30 bands")
         print(f"  run_model       {1e3 * t_run:7.2f} ms")
         print(f"  compute_totals  {1e3 * t_tot:7.2f} ms  (oaspl_a_total wrt {9 * 15 + 5} inputs; "
-              f"best pair minus best run_model)")
+              f"best pair minus best run_model; {1e3 * t_fresh:.2f} ms without the run's "
+              f"band values)")
         print(f"  sum             {1e3 * (t_run + t_tot):7.2f} ms  (goal < 10 ms); "
               f"{(t_run + t_tot) / t_tonal:.2f} x the tonal model")
     if args.quick:
@@ -143,7 +149,7 @@ def main():
              (15, 128, 1, 30), (15, 32, 2, 30), (15, 32, 4, 30), (15, 32, 1, 10),
              (15, 32, 1, 20), (15, 32, 1, 40)]
     for nr, naz, no, nb in cases:
-        t_run, t_tot = measure(make_problem(nr, naz, no, nb), max(3, repeats // 4))
+        t_run, t_tot, _ = measure(make_problem(nr, naz, no, nb), max(3, repeats // 4))
         units = nr * naz * no * nb * 3
         print(f"{nr:9d} {naz:9d} {no:9d} {nb:6d} {1e3 * (t_run + t_tot):9.2f} "
               f"{1e9 * (t_run + t_tot) / units:12.1f}")

@@ -45,10 +45,19 @@ Per source (node, observer, blade, station, element):
   from its own zero-lift line. Span L = dradii; nu = mu / rho.
 * Tip vortex (optional): at the outermost element, alpha_TIP = |alpha*| there.
 
-Derivatives: per-source quantities are forward-mode duals seeded with the component inputs
-(each source depends only on its own element's station inputs, its node's inputs and its
-observer); band levels contribute through the explicit shape derivatives of
-:func:`propnoise.broadband.bpm.band_mean_squares`, contracted over blades and stations.
+Derivatives: the per-element section quantities (boundary layer, levels, peak frequencies,
+shape parameters) are forward-mode duals seeded with the component inputs; the observer
+geometry's per-source gradients (of ln amp + ln w and log10 D) are hand-derived
+(:func:`observer_geometry_gradients`, checked against duals of :func:`observer_geometry`);
+band levels contribute through the explicit shape derivatives of
+:func:`propnoise.broadband.bpm.band_mean_squares`, contracted over blades and stations by one
+batched matrix product.
+
+Cost: the band stage (per source and band, a few dozen whole-array operations per mechanism)
+dominates. A derivative call may continue from the forward call just before it at the same
+inputs (``state``: the band values and the shapes' setup are not evaluated again), and a
+component keeps its large band arrays between calls (``workspace``), which spares the page
+faults of fresh memory on every iteration.
 """
 
 import numpy as np
