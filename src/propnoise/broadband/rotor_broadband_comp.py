@@ -62,6 +62,13 @@ class RotorBroadbandComp(om.ExplicitComponent):
     mid-band frequencies of the bands from ``lowest_band`` to ``highest_band`` (nominal, Hz);
     ``oaspl_broadband`` and ``oaspl_a_broadband`` (num_nodes, num_observers) [dB, dB(A)], the
     energy sums over those bands (A-weighting at the mid-band frequencies, IEC 61672-1).
+
+    Memory: ``compute`` keeps its band values for ``compute_partials`` at the same inputs (used
+    once), and the component keeps its large band arrays between evaluations; for a problem
+    that fits in one block of :data:`propnoise.broadband.rotor.CHUNK_SOURCE_BANDS`
+    source-bands, that is about 9 MB for the X-57 case (15 elements, 3 blades, 32 stations,
+    30 bands) and at most about 50 MB. Larger problems are evaluated block by block and keep
+    nothing.
     """
 
     def initialize(self):
