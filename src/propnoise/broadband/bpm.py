@@ -485,19 +485,10 @@ def st_peak_prime_ratio(alpha_deg):
 _G1_BREAKS = np.log10([0.5974, 0.8545, 1.17, 1.674])
 
 
-def _g1(u, derivatives=True, scale=1.0, offset=0.0):
-    """``scale`` G1 + ``offset`` and dG1/du at u = log10(St'/St'_peak), eq. (57) (plain arrays).
-
-    The two outer branches are evaluated everywhere and the bands between the outer breakpoints
-    (|u| < 0.224, a few bands) overwritten with the inner ones.
-    """
-    setup = _g1_setup(u, np.shape(offset))
-    val = _g1_value(setup, scale, offset)
-    return val, (_g1_slope(setup) if derivatives else None)
-
-
 def _g1_setup(u, offset_shape=()):
-    """What the value and the slope of G1 share: sign(u) and the points between the breaks."""
+    """What the value and the slope of G1 (eq. 57, u = log10(St'/St'_peak)) share: the
+    points between the outer breaks (|u| < 0.224, a few bands), whose inner branches overwrite
+    the outer ones, -39.8 |u| - 11.12, evaluated everywhere."""
     u = _full(u, offset_shape)
     ur = np.real(u)
     inner = np.flatnonzero((ur > _G1_BREAKS[0]) & (ur <= _G1_BREAKS[3]))
@@ -512,6 +503,7 @@ def _g1_setup(u, offset_shape=()):
 
 
 def _g1_value(st, scale=1.0, offset=0.0, work=None):
+    """``scale`` G1 + ``offset`` from :func:`_g1_setup`."""
     u = st["u"]
     # The outer branches, 39.8 u - 11.12 below the first break (u < 0) and -39.8 u - 11.12
     # above the last (u > 0), are -39.8 |u| - 11.12.
@@ -529,6 +521,7 @@ def _g1_value(st, scale=1.0, offset=0.0, work=None):
 
 
 def _g1_slope(st, work=None):
+    """dG1/du from :func:`_g1_setup`."""
     if st["sgn"] is None:
         der = np.sign(st["u"], out=_scratch(work, "slope", st["u"]))
         der *= -39.8
@@ -543,7 +536,7 @@ def _g1_slope(st, work=None):
 
 def g1(e):
     """LBL-VS spectral shape G1(St'/St'_peak) [dB], eq. (57)."""
-    return _g1(np.log10(e))[0]
+    return _g1_value(_g1_setup(np.log10(e)))
 
 
 def rc0(alpha_deg):
@@ -665,12 +658,9 @@ class Mechanism:
     low_directivity: object = False
 
 
-def _shape_eval(shape, u, params, derivatives=True, scale=1.0, offset=0.0, overwrite_u=False):
-    """``scale`` S + ``offset``, dS/du and dS/d(params) of a named band shape S (``params``
-    plain arrays; ``offset`` broadcasts against ``u``; ``overwrite_u``: ``u`` is scratch)."""
-    if shape in ("A", "B"):
-        v, du, dr = _shape_ab(u, params[0], shape, derivatives, scale, offset, overwrite_u)
-        return v, du, (dr,)
+def _other_shape(shape, u, params, derivatives=True, scale=1.0, offset=0.0):
+    """``scale`` S + ``offset``, dS/du and dS/d(params) of the band shapes without a
+    setup/value/derivative split ("A|B", "G5", "tip"; ``params`` plain arrays)."""
     if shape == "A|B":  # per source: A (stall) or B; mask in params[2]
         va, da, dra = _shape_ab(u, params[0], "A", derivatives, scale, offset)
         vb, db, drb = _shape_ab(u, params[1], "B", derivatives, scale, offset)
@@ -679,9 +669,6 @@ def _shape_eval(shape, u, params, derivatives=True, scale=1.0, offset=0.0, overw
             return np.where(st, va, vb), None, ()
         return (np.where(st, va, vb), np.where(st, da, db),
                 (np.where(st, dra, 0.0), np.where(st, 0.0, drb)))
-    if shape == "G1":
-        v, du = _g1(u, derivatives, scale, offset)
-        return v, du, ()
     if shape == "G5":
         psi_w = params[8]
         v14, d14, p14 = _g5_shape(u, *params[0:4])
@@ -877,7 +864,7 @@ def _shape_value(shape, setup, params, scale, offset, work=None):
         return _ab_value(setup, scale, offset, work)
     if shape == "G1":
         return _g1_value(setup, scale, offset, work)
-    return _shape_eval(shape, setup["u"], params, False, scale, offset)[0]
+    return _other_shape(shape, setup["u"], params, False, scale, offset)[0]
 
 
 def _shape_derivatives(shape, setup, params, work=None):
@@ -887,7 +874,7 @@ def _shape_derivatives(shape, setup, params, work=None):
         return der, (span,)
     if shape == "G1":
         return _g1_slope(setup, work), ()
-    return _shape_eval(shape, setup["u"], params, True)[1:]
+    return _other_shape(shape, setup["u"], params, True)[1:]
 
 
 def level_db(ms):

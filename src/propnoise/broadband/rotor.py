@@ -66,8 +66,8 @@ from propnoise.bemt._dual import cos, sin
 from propnoise.errors import InputRangeError, check_bound
 
 from . import _ops as o
-from .bpm import (ALPHA_STAR_MAX_DEG, LEVEL_TO_LN, band_mean_squares, source_mechanisms,
-                  tip_mechanism)
+from .bpm import (ALPHA_STAR_MAX_DEG, LEVEL_TO_LN, _in_place, band_mean_squares,
+                  source_mechanisms, tip_mechanism)
 
 #: Station inputs (num_nodes, num_radial), node inputs (num_nodes,), observer coordinates.
 STATION_INPUTS = ("radii", "dradii", "chord", "alpha", "phi", "Np", "Tp", "cl", "cd")
@@ -97,17 +97,7 @@ def _contract_sources(coef, grad):
 
 def _accumulate(acc, i, x):
     """acc[i] += x, taking ``x`` over (no copy) as the first term: ``x`` is not used after."""
-    if np.isscalar(acc[i]):
-        acc[i] = x
-    else:
-        acc[i] = _in_place_add(acc[i], x)
-
-
-def _in_place_add(a, b):
-    if np.can_cast(np.result_type(a, b), a.dtype) and np.shape(b) == a.shape:
-        a += b
-        return a
-    return a + b
+    acc[i] = x if np.isscalar(acc[i]) else _in_place(np.add, acc[i], x)
 
 
 def _sum_stations(x):
@@ -186,13 +176,15 @@ def section_flow(x, zero_lift_alpha=0.0):
 GEOMETRY_SEEDS = ("radii", "theta", "U", "omega", "v", "c0") + OBSERVER_INPUTS
 
 
-def observer_geometry(g, num_blades, num_azimuths, observer_motion):
+def observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=None):
     """Directivity over r_e^2, Doppler factor and time weight of every source.
 
     ``g`` holds :data:`GEOMETRY_SEEDS` (arrays or duals): ``radii``, ``theta`` (pitch),
     ``U`` per element (nn, 1, 1, 1, nr, 1); ``omega``, ``v``, ``c0`` per node; the observer
     coordinates (nn, no, 1, 1, 1, 1). Sources are (nn, no, B, N, nr, 1). Returns ``amp_h``,
-    ``amp_l`` (D_h / r_e^2, D_l / r_e^2), ``log_doppler`` (log10 D) and ``weight``.
+    ``amp_l`` (D_h / r_e^2, D_l / r_e^2), ``log_doppler`` (log10 D) and ``weight``. ``keep``
+    (a dict, optional) receives the intermediate quantities (for
+    :func:`observer_geometry_gradients`).
     """
     B, N = num_blades, num_azimuths
     k = np.arange(B).reshape(1, 1, B, 1, 1, 1)
@@ -206,7 +198,8 @@ def observer_geometry(g, num_blades, num_azimuths, observer_motion):
         dx = g["observer_x"] + 0.0 * dy
         a = c0 * c0 - v * v
         d2 = dx * dx + dy * dy + dz * dz
-        sigma = (v * dx + o.sqrt(v * v * dx * dx + a * d2)) / a
+        root = o.sqrt(v * v * dx * dx + a * d2)
+        sigma = (v * dx + root) / a
         rx = dx + v * sigma
         dist = c0 * sigma
     else:
@@ -214,31 +207,36 @@ def observer_geometry(g, num_blades, num_azimuths, observer_motion):
         rx = g["observer_x"] - v * tau
         dist = o.sqrt(rx * rx + dy * dy + dz * dz)
     # Components of R in the element's cylindrical basis (e_x, e_r, e_psi).
-    r_a = rx
     r_r = dy * cp + dz * sp
     r_p = -dy * sp + dz * cp
-    inv_cd = 1.0 / (c0 * dist)
-    m_s = (v * r_a + omega * r * r_p) * inv_cd
+    inv_kd = 1.0 / (c0 * dist)
+    m_s = (v * rx + omega * r * r_p) * inv_kd
     if observer_motion == "with_hub":
-        doppler = (1.0 - v * r_a * inv_cd) / (1.0 - m_s)
+        m_o = v * rx * inv_kd
+        doppler = (1.0 - m_o) / (1.0 - m_s)
     else:
         doppler = 1.0 / (1.0 - m_s)
     ct, st = cos(g["theta"]), sin(g["theta"])
-    r_xe = -(ct * r_p + st * r_a)
-    r_ye = r_r
-    r_ze = -st * r_p + ct * r_a
+    r_xe = -(ct * r_p + st * rx)
+    r_ze = -st * r_p + ct * rx
     cos_te = r_xe / dist
-    sin2_phi = r_ze * r_ze / (r_ye * r_ye + r_ze * r_ze)
+    hyp = r_r * r_r + r_ze * r_ze
+    sin2_phi = r_ze * r_ze / hyp
     M = g["U"] / c0
     conv = 1.0 + M * cos_te
-    d_h = (1.0 - cos_te) * sin2_phi / (conv * (1.0 + 0.2 * M * cos_te) ** 2)
+    gfac = 1.0 + 0.2 * M * cos_te
+    d_h = (1.0 - cos_te) * sin2_phi / (conv * gfac * gfac)
     conv2 = conv * conv
     d_l = (1.0 - cos_te * cos_te) * sin2_phi / (conv2 * conv2)
     inv_r2 = 1.0 / (dist * dist)
     inv_doppler = 1.0 / doppler
     weight = inv_doppler / _sum_stations(inv_doppler)
-    return dict(amp_h=d_h * inv_r2, amp_l=d_l * inv_r2, log_doppler=o.log10(doppler),
-                weight=weight)
+    out = dict(amp_h=d_h * inv_r2, amp_l=d_l * inv_r2, log_doppler=o.log10(doppler),
+               weight=weight)
+    if keep is not None:
+        keep.update({name: value for name, value in locals().items()
+                     if name not in ("g", "keep", "out")})
+    return out
 
 
 def _lin(*terms):
@@ -268,8 +266,9 @@ def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
     gradients of ln(amp_h) + ln(weight), ln(amp_l) + ln(weight) and log10(Doppler factor)
     (0 where an amplitude vanishes: its sources radiate nothing).
 
-    Hand-derived forward mode over the same formulas (each intermediate's gradient is a dict
-    of the seeds it depends on, so the early ones carry two or three seeds, not nine):
+    Hand-derived forward mode over the intermediates of :func:`observer_geometry` (each
+    gradient a dict of the seeds it depends on, so the early ones carry two or three seeds,
+    not nine):
 
     * with_hub: sigma solves F = A sigma^2 - 2 v dx sigma - |d|^2 = 0 (A = c0^2 - v^2), so
       d sigma = (rx d dx + dy d dy + dz d dz + sigma rx d v - c0 sigma^2 d c0) / Q with
@@ -281,82 +280,48 @@ def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
       ln amp_l = ln(1 - C^2) + ln sin^2 Phi - 4 ln(1 + M C) - 2 ln dist, C = cos theta_e.
     * ln w = -ln D - ln sum_j (1 / D_j), so d ln w = -d ln D + sum_j w_j d ln D_j.
     """
-    B, N = num_blades, num_azimuths
+    x = {}
+    geo = observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=x)
     slot = {name: i for i, name in enumerate(GEOMETRY_SEEDS)}
-    k = np.arange(B).reshape(1, 1, B, 1, 1, 1)
-    j = np.arange(N).reshape(1, 1, 1, N, 1, 1)
-    psi = 2.0 * np.pi * (j / N + k / B)
-    cp, sp = np.cos(psi), np.sin(psi)
-    r, omega, v, c0 = g["radii"], g["omega"], g["v"], g["c0"]
-    ox, oy, oz = g["observer_x"], g["observer_y"], g["observer_z"]
     e = {name: {slot[name]: 1.0} for name in GEOMETRY_SEEDS}
-    dy = oy - r * cp
-    dz = oz - r * sp
+    cp, sp, r, omega, v, c0 = (x[n] for n in ("cp", "sp", "r", "omega", "v", "c0"))
+    dy, dz, rx, dist = x["dy"], x["dz"], x["rx"], x["dist"]
     g_dy = {slot["observer_y"]: 1.0, slot["radii"]: -cp}
     g_dz = {slot["observer_z"]: 1.0, slot["radii"]: -sp}
     if observer_motion == "with_hub":
-        dx = ox + 0.0 * dy
-        a = c0 * c0 - v * v
-        d2 = dx * dx + dy * dy + dz * dz
-        root = np.sqrt(v * v * dx * dx + a * d2)
-        sigma = (v * dx + root) / a
-        rx = dx + v * sigma
-        dist = c0 * sigma
-        inv_q = 1.0 / root
+        sigma, inv_q = x["sigma"], 1.0 / x["root"]  # Q = A sigma - v dx = root
         g_sigma = _lin((rx * inv_q, e["observer_x"]), (dy * inv_q, g_dy), (dz * inv_q, g_dz),
                        (sigma * rx * inv_q, e["v"]), (-c0 * sigma * sigma * inv_q, e["c0"]))
         g_rx = _lin((1.0, e["observer_x"]), (v, g_sigma), (sigma, e["v"]))
         g_dist = _lin((c0, g_sigma), (sigma, e["c0"]))
     else:
-        tau = (2.0 * np.pi / N) * j / omega
-        rx = ox - v * tau
-        dist = np.sqrt(rx * rx + dy * dy + dz * dz)
+        tau = x["tau"]
         g_rx = _lin((1.0, e["observer_x"]), (-tau, e["v"]), (v * tau / omega, e["omega"]))
         inv_d = 1.0 / dist
         g_dist = _lin((rx * inv_d, g_rx), (dy * inv_d, g_dy), (dz * inv_d, g_dz))
-    r_r = dy * cp + dz * sp
-    r_p = -dy * sp + dz * cp
+    r_r, r_p = x["r_r"], x["r_p"]
     g_rr = _lin((cp, g_dy), (sp, g_dz))
     g_rp = _lin((-sp, g_dy), (cp, g_dz))
     # Doppler factor.
-    kd = c0 * dist
-    inv_kd = 1.0 / kd
+    inv_kd, m_s = x["inv_kd"], x["m_s"]
     g_kd = _lin((dist, e["c0"]), (c0, g_dist))
-    m_s = (v * rx + omega * r * r_p) * inv_kd
     g_ms = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (r * r_p * inv_kd, e["omega"]),
                 (omega * r_p * inv_kd, e["radii"]), (omega * r * inv_kd, g_rp),
                 (-m_s * inv_kd, g_kd))
     if observer_motion == "with_hub":
-        m_o = v * rx * inv_kd
+        m_o = x["m_o"]
         g_mo = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (-m_o * inv_kd, g_kd))
-        doppler = (1.0 - m_o) / (1.0 - m_s)
         g_lnd = _lin((-1.0 / (1.0 - m_o), g_mo), (1.0 / (1.0 - m_s), g_ms))
     else:
-        doppler = 1.0 / (1.0 - m_s)
         g_lnd = _lin((1.0 / (1.0 - m_s), g_ms))
     # Directivity in the section frame.
-    ct, st = np.cos(g["theta"]), np.sin(g["theta"])
-    r_xe = -(ct * r_p + st * rx)
-    r_ze = -st * r_p + ct * rx
+    ct, st, r_xe, r_ze = x["ct"], x["st"], x["r_xe"], x["r_ze"]
     g_rxe = _lin((-ct, g_rp), (-st, g_rx), (-r_ze, e["theta"]))
     g_rze = _lin((-st, g_rp), (ct, g_rx), (r_xe, e["theta"]))
-    inv_dist = 1.0 / dist
-    cos_te = r_xe * inv_dist
+    inv_dist, cos_te = 1.0 / dist, x["cos_te"]
     g_c = _lin((inv_dist, g_rxe), (-cos_te * inv_dist, g_dist))
-    hyp = r_r * r_r + r_ze * r_ze
-    sin2_phi = r_ze * r_ze / hyp
-    M = g["U"] / c0
-    conv = 1.0 + M * cos_te
-    gfac = 1.0 + 0.2 * M * cos_te
-    d_h = (1.0 - cos_te) * sin2_phi / (conv * gfac ** 2)
-    conv2 = conv * conv
-    d_l = (1.0 - cos_te * cos_te) * sin2_phi / (conv2 * conv2)
-    inv_r2 = inv_dist * inv_dist
-    amp_h, amp_l = d_h * inv_r2, d_l * inv_r2
-    inv_doppler = 1.0 / doppler
-    weight = inv_doppler / _sum_stations(inv_doppler)
-    geo = dict(amp_h=amp_h, amp_l=amp_l, log_doppler=np.log10(doppler), weight=weight)
-
+    hyp, M, conv, gfac = x["hyp"], x["M"], x["conv"], x["gfac"]
+    amp_h, amp_l, weight = geo["amp_h"], geo["amp_l"], geo["weight"]
     shape = np.broadcast_shapes(np.shape(amp_h), np.shape(weight))
     ng = len(GEOMETRY_SEEDS)
     dtype = np.result_type(amp_h, weight, float)
