@@ -88,21 +88,27 @@ def bl_angle_ratios(alpha_deg, boundary_layer="tripped"):
     ar = o.real(a)
     dp = o.pow10(-0.04175 * a + 0.00106 * a * a)
     dsp = o.pow10(-0.0432 * a + 0.00113 * a * a)
-    if boundary_layer == "tripped":
-        ds = o.piecewise([ar <= 5.0, ar <= 12.5],
-                         [lambda: o.pow10(0.0311 * a), lambda: 0.3468 * o.pow10(0.1231 * a)],
-                         lambda: 5.718 * o.pow10(0.0258 * a))
-        dss = o.piecewise([ar <= 5.0, ar <= 12.5],
-                          [lambda: o.pow10(0.0679 * a), lambda: 0.381 * o.pow10(0.1516 * a)],
-                          lambda: 14.296 * o.pow10(0.0258 * a))
-    else:
-        ds = o.piecewise([ar <= 7.5, ar <= 12.5],
-                         [lambda: o.pow10(0.03114 * a), lambda: 0.0303 * o.pow10(0.2336 * a)],
-                         lambda: 12.0 * o.pow10(0.0258 * a))
-        dss = o.piecewise([ar <= 7.5, ar <= 12.5],
-                          [lambda: o.pow10(0.0679 * a), lambda: 0.0162 * o.pow10(0.3066 * a)],
-                          lambda: 52.42 * o.pow10(0.0258 * a))
-    return dp, dsp, ds, dss
+    first_break, ds_pieces, dss_pieces = _SUCTION_SIDE_RATIOS[boundary_layer]
+    conditions = [ar <= first_break, ar <= 12.5]
+
+    def three_pieces(pieces):
+        # c 10^(k alpha*) on each of the three alpha* ranges
+        return o.piecewise(conditions,
+                           [lambda c=c, k=k: c * o.pow10(k * a) for c, k in pieces[:2]],
+                           lambda: pieces[2][0] * o.pow10(pieces[2][1] * a))
+
+    return dp, dsp, three_pieces(ds_pieces), three_pieces(dss_pieces)
+
+
+#: Suction side, delta_s/delta0 and delta*_s/delta*0 = c 10^(k alpha*) on three alpha* ranges
+#: (first break, 12.5 deg): (first break, ((c, k) x 3) for delta_s, ((c, k) x 3) for delta*_s);
+#: tripped eqs. (11), (12), untripped eqs. (14), (15).
+_SUCTION_SIDE_RATIOS = {
+    "tripped": (5.0, ((1.0, 0.0311), (0.3468, 0.1231), (5.718, 0.0258)),
+                ((1.0, 0.0679), (0.381, 0.1516), (14.296, 0.0258))),
+    "untripped": (7.5, ((1.0, 0.03114), (0.0303, 0.2336), (12.0, 0.0258)),
+                  ((1.0, 0.0679), (0.0162, 0.3066), (52.42, 0.0258))),
+}
 
 
 @dataclass
@@ -837,7 +843,8 @@ def band_mean_squares(mech, log_f, amp_h=1.0, amp_l=1.0, log_doppler=0.0,
             per_source = np.where(mech.on, per_source, -np.inf)
         setup = _shape_setup(mech.shape, u, plain, np.shape(per_source))
         ms = _shape_value(mech.shape, setup, plain, LEVEL_TO_LN, per_source, work)
-        ms = np.exp(ms, out=ms) if isinstance(ms, np.ndarray) and ms.flags.writeable else np.exp(ms)
+        writable = isinstance(ms, np.ndarray) and ms.flags.writeable
+        ms = np.exp(ms, out=ms) if writable else np.exp(ms)
         if not with_derivatives:
             if state is not None:
                 state.update(ms=ms, setup=setup)
