@@ -169,13 +169,15 @@ def _poly_branches(a, sq_c, sq_k, sq_off, lo, mid, cubic):
     """Value and d/da of the A_min/A_max/B_min/B_max form: sqrt branch, line, cubic."""
     a1, a2 = lo
     ar = np.real(a)
+    c3, c2, c1, c0 = cubic
+    v_cub = ((c3 * a + c2) * a + c1) * a + c0
+    d_cub = (3.0 * c3 * a + 2.0 * c2) * a + c1
+    if np.min(ar) > a2:  # every point past both breaks (the usual Reynolds numbers)
+        return v_cub, d_cub
     root = np.sqrt(np.where(ar < a1, sq_c - sq_k * a * a, 1.0))
     v_sq = root - sq_off
     d_sq = -sq_k * a / root
     v_line = mid[0] * a + mid[1]
-    c3, c2, c1, c0 = cubic
-    v_cub = ((c3 * a + c2) * a + c1) * a + c0
-    d_cub = (3.0 * c3 * a + 2.0 * c2) * a + c1
     val = np.where(ar < a1, v_sq, np.where(ar <= a2, v_line, v_cub))
     der = np.where(ar < a1, d_sq, np.where(ar <= a2, mid[0], d_cub))
     return val, der
