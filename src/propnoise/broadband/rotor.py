@@ -239,25 +239,6 @@ def observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=None):
     return out
 
 
-def _lin(*terms):
-    """Sum of coefficient x gradient terms; a gradient is a dict seed slot -> array."""
-    out = {}
-    for coef, grad in terms:
-        unit = isinstance(coef, float) and coef == 1.0
-        for k, g in grad.items():
-            t = g if unit else coef * g
-            out[k] = out[k] + t if k in out else t
-    return out
-
-
-def _stack(grad, shape, ng, dtype):
-    """A gradient dict as one array (ng,) + shape."""
-    out = np.zeros((ng,) + tuple(shape), dtype=dtype)
-    for k, g in grad.items():
-        out[k] += g
-    return out
-
-
 def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
     """Values of :func:`observer_geometry` and the per-source gradients the band stage needs.
 
@@ -266,85 +247,115 @@ def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
     gradients of ln(amp_h) + ln(weight), ln(amp_l) + ln(weight) and log10(Doppler factor)
     (0 where an amplitude vanishes: its sources radiate nothing).
 
-    Hand-derived forward mode over the intermediates of :func:`observer_geometry` (each
-    gradient a dict of the seeds it depends on, so the early ones carry two or three seeds,
-    not nine):
+    Hand-derived reverse mode over the intermediates of :func:`observer_geometry`, for the
+    three per-source outputs ln amp_h, ln amp_l and ln D at once (each adjoint below has a
+    leading axis of 3):
 
-    * with_hub: sigma solves F = A sigma^2 - 2 v dx sigma - |d|^2 = 0 (A = c0^2 - v^2), so
+    * ln amp_h = ln(1 - C) + ln sin^2 Phi - ln(1 + M C) - 2 ln(1 + 0.2 M C) - 2 ln dist,
+      ln amp_l = ln(1 - C^2) + ln sin^2 Phi - 4 ln(1 + M C) - 2 ln dist, with C = r_xe / dist,
+      sin^2 Phi = r_ze^2 / (r_r^2 + r_ze^2), M = U / c0;
+    * ln D = ln(1 - m_o) - ln(1 - m_s), m_s = (v rx + Omega r r_psi) / (c0 dist),
+      m_o = v rx / (c0 dist) (with_hub; 0 when stationary);
+    * r_xe = -(cos th r_psi + sin th rx), r_ze = -sin th r_psi + cos th rx; r_r, r_psi the
+      radial and azimuthal components of (dx, dy, dz) = x_o - (0, r cos psi, r sin psi);
+    * with_hub: sigma solves A sigma^2 - 2 v dx sigma - |d|^2 = 0 (A = c0^2 - v^2), so
       d sigma = (rx d dx + dy d dy + dz d dz + sigma rx d v - c0 sigma^2 d c0) / Q with
       Q = A sigma - v dx; rx = dx + v sigma, dist = c0 sigma. stationary: rx = x_o - v tau,
-      tau = 2 pi j / (N Omega), dist = |(rx, dy, dz)|.
-    * ln D = ln(1 - m_o) - ln(1 - m_s), m_s = (v rx + Omega r r_psi) / (c0 dist),
-      m_o = v rx / (c0 dist) (with_hub; 0 when stationary).
-    * ln amp_h = ln(1 - C) + ln sin^2 Phi - ln(1 + M C) - 2 ln(1 + 0.2 M C) - 2 ln dist,
-      ln amp_l = ln(1 - C^2) + ln sin^2 Phi - 4 ln(1 + M C) - 2 ln dist, C = cos theta_e.
+      tau = 2 pi j / (N Omega), dist = |(rx, dy, dz)|;
     * ln w = -ln D - ln sum_j (1 / D_j), so d ln w = -d ln D + sum_j w_j d ln D_j.
     """
     x = {}
     geo = observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=x)
-    slot = {name: i for i, name in enumerate(GEOMETRY_SEEDS)}
-    e = {name: {slot[name]: 1.0} for name in GEOMETRY_SEEDS}
     cp, sp, r, omega, v, c0 = (x[n] for n in ("cp", "sp", "r", "omega", "v", "c0"))
-    dy, dz, rx, dist = x["dy"], x["dz"], x["rx"], x["dist"]
-    g_dy = {slot["observer_y"]: 1.0, slot["radii"]: -cp}
-    g_dz = {slot["observer_z"]: 1.0, slot["radii"]: -sp}
-    if observer_motion == "with_hub":
-        sigma, inv_q = x["sigma"], 1.0 / x["root"]  # Q = A sigma - v dx = root
-        g_sigma = _lin((rx * inv_q, e["observer_x"]), (dy * inv_q, g_dy), (dz * inv_q, g_dz),
-                       (sigma * rx * inv_q, e["v"]), (-c0 * sigma * sigma * inv_q, e["c0"]))
-        g_rx = _lin((1.0, e["observer_x"]), (v, g_sigma), (sigma, e["v"]))
-        g_dist = _lin((c0, g_sigma), (sigma, e["c0"]))
-    else:
-        tau = x["tau"]
-        g_rx = _lin((1.0, e["observer_x"]), (-tau, e["v"]), (v * tau / omega, e["omega"]))
-        inv_d = 1.0 / dist
-        g_dist = _lin((rx * inv_d, g_rx), (dy * inv_d, g_dy), (dz * inv_d, g_dz))
-    r_r, r_p = x["r_r"], x["r_p"]
-    g_rr = _lin((cp, g_dy), (sp, g_dz))
-    g_rp = _lin((-sp, g_dy), (cp, g_dz))
-    # Doppler factor.
-    inv_kd, m_s = x["inv_kd"], x["m_s"]
-    g_kd = _lin((dist, e["c0"]), (c0, g_dist))
-    g_ms = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (r * r_p * inv_kd, e["omega"]),
-                (omega * r_p * inv_kd, e["radii"]), (omega * r * inv_kd, g_rp),
-                (-m_s * inv_kd, g_kd))
-    if observer_motion == "with_hub":
-        m_o = x["m_o"]
-        g_mo = _lin((rx * inv_kd, e["v"]), (v * inv_kd, g_rx), (-m_o * inv_kd, g_kd))
-        g_lnd = _lin((-1.0 / (1.0 - m_o), g_mo), (1.0 / (1.0 - m_s), g_ms))
-    else:
-        g_lnd = _lin((1.0 / (1.0 - m_s), g_ms))
-    # Directivity in the section frame.
-    ct, st, r_xe, r_ze = x["ct"], x["st"], x["r_xe"], x["r_ze"]
-    g_rxe = _lin((-ct, g_rp), (-st, g_rx), (-r_ze, e["theta"]))
-    g_rze = _lin((-st, g_rp), (ct, g_rx), (r_xe, e["theta"]))
-    inv_dist, cos_te = 1.0 / dist, x["cos_te"]
-    g_c = _lin((inv_dist, g_rxe), (-cos_te * inv_dist, g_dist))
-    hyp, M, conv, gfac = x["hyp"], x["M"], x["conv"], x["gfac"]
+    dy, dz, rx, dist, r_r, r_p = (x[n] for n in ("dy", "dz", "rx", "dist", "r_r", "r_p"))
+    ct, st, r_xe, r_ze, cos_te = (x[n] for n in ("ct", "st", "r_xe", "r_ze", "cos_te"))
+    inv_kd, m_s, hyp, M, conv, gfac = (x[n] for n in ("inv_kd", "m_s", "hyp", "M", "conv",
+                                                      "gfac"))
     amp_h, amp_l, weight = geo["amp_h"], geo["amp_l"], geo["weight"]
     shape = np.broadcast_shapes(np.shape(amp_h), np.shape(weight))
-    ng = len(GEOMETRY_SEEDS)
-    dtype = np.result_type(amp_h, weight, float)
+    zero = np.zeros((3,) + shape, dtype=np.result_type(amp_h, weight, float))
+    inv_dist = 1.0 / dist
     with np.errstate(divide="ignore", invalid="ignore"):
-        # d ln sin^2 Phi (finite where sin^2 Phi > 0, which the masks below require).
-        g_s2 = _lin((2.0 * r_r * r_r / (r_ze * hyp), g_rze), (-2.0 * r_r / hyp, g_rr))
-        g_m = {slot["U"]: 1.0 / c0, slot["c0"]: -M / c0}
-        common = _lin((1.0, g_s2), (-2.0 * inv_dist, g_dist))
-        g_lnh = _lin((1.0, common),
-                     (-1.0 / (1.0 - cos_te) - M / conv - 0.4 * M / gfac, g_c),
-                     (-cos_te / conv - 0.4 * cos_te / gfac, g_m))
-        g_lnl = _lin((1.0, common), (-2.0 * cos_te / (1.0 - cos_te * cos_te) - 4.0 * M / conv,
-                                     g_c), (-4.0 * cos_te / conv, g_m))
-    lnd = _stack(g_lnd, shape, ng, dtype)
+        # Adjoints of the three outputs (h, l, D) with respect to the top intermediates.
+        bar_c = zero + np.stack(np.broadcast_arrays(
+            -1.0 / (1.0 - cos_te) - M / conv - 0.4 * M / gfac,
+            -2.0 * cos_te / (1.0 - cos_te * cos_te) - 4.0 * M / conv, 0.0 * cos_te))
+        bar_m = zero + np.stack(np.broadcast_arrays(
+            -cos_te / conv - 0.4 * cos_te / gfac, -4.0 * cos_te / conv, 0.0 * cos_te))
+        on_amp = np.array([1.0, 1.0, 0.0]).reshape((3,) + (1,) * len(shape))
+        bar_dist = on_amp * (-2.0 * inv_dist) + zero
+        bar_ms = zero + np.stack(np.broadcast_arrays(0.0 * m_s, 0.0 * m_s, 1.0 / (1.0 - m_s)))
+        if observer_motion == "with_hub":
+            m_o = x["m_o"]
+            bar_mo = zero + np.stack(np.broadcast_arrays(0.0 * m_o, 0.0 * m_o,
+                                                         -1.0 / (1.0 - m_o)))
+        # C = r_xe / dist; ln sin^2 Phi = 2 ln |r_ze| - ln(r_r^2 + r_ze^2); M = U / c0.
+        bar_rxe = bar_c * inv_dist
+        bar_dist = bar_dist - bar_c * (cos_te * inv_dist)
+        # (where sin^2 Phi = 0 the amplitudes vanish and their gradients are masked below;
+        # ln D must not see the infinite slope there)
+        radiates = np.real(r_ze) != 0.0
+        bar_rze = on_amp * np.where(radiates, 2.0 * r_r * r_r / (r_ze * hyp), 0.0)
+        bar_rr = on_amp * np.where(radiates, -2.0 * r_r / hyp, 0.0)
+    bar_U = bar_m / c0
+    bar_c0 = -bar_m * (M / c0)
+    # r_xe, r_ze -> r_psi, rx, theta.
+    bar_rp = -ct * bar_rxe - st * bar_rze
+    bar_rx = -st * bar_rxe + ct * bar_rze
+    bar_theta = -r_ze * bar_rxe + r_xe * bar_rze
+    # m_s (and m_o) -> v, rx, Omega, r, r_psi, kd = c0 dist.
+    bar_v = bar_ms * (rx * inv_kd)
+    bar_rx = bar_rx + bar_ms * (v * inv_kd)
+    bar_omega = bar_ms * (r * r_p * inv_kd)
+    bar_r = bar_ms * (omega * r_p * inv_kd)
+    bar_rp = bar_rp + bar_ms * (omega * r * inv_kd)
+    bar_kd = -bar_ms * (m_s * inv_kd)
+    if observer_motion == "with_hub":
+        bar_v = bar_v + bar_mo * (rx * inv_kd)
+        bar_rx = bar_rx + bar_mo * (v * inv_kd)
+        bar_kd = bar_kd - bar_mo * (m_o * inv_kd)
+    bar_c0 = bar_c0 + bar_kd * dist
+    bar_dist = bar_dist + bar_kd * c0
+    # r_r, r_psi -> dy, dz.
+    bar_dy = cp * bar_rr - sp * bar_rp
+    bar_dz = sp * bar_rr + cp * bar_rp
+    if observer_motion == "with_hub":
+        sigma, inv_q = x["sigma"], 1.0 / x["root"]  # Q = A sigma - v dx = root
+        bar_dx = bar_rx
+        bar_v = bar_v + bar_rx * sigma
+        bar_sigma = bar_rx * v + bar_dist * c0
+        bar_c0 = bar_c0 + bar_dist * sigma
+        q = bar_sigma * inv_q
+        bar_dx = bar_dx + q * rx
+        bar_dy = bar_dy + q * dy
+        bar_dz = bar_dz + q * dz
+        bar_v = bar_v + q * (sigma * rx)
+        bar_c0 = bar_c0 - q * (c0 * sigma * sigma)
+        bar_ox = bar_dx
+    else:
+        tau = x["tau"]
+        q = bar_dist * inv_dist
+        bar_rx = bar_rx + q * rx
+        bar_dy = bar_dy + q * dy
+        bar_dz = bar_dz + q * dz
+        bar_ox = bar_rx
+        bar_v = bar_v - bar_rx * tau
+        bar_omega = bar_omega + bar_rx * (v * tau / omega)
+    # dy = y_o - r cos psi, dz = z_o - r sin psi.
+    bar_r = bar_r - cp * bar_dy - sp * bar_dz
+    seeds = dict(radii=bar_r, theta=bar_theta, U=bar_U, omega=bar_omega, v=bar_v, c0=bar_c0,
+                 observer_x=bar_ox, observer_y=bar_dy, observer_z=bar_dz)
+    # (3, ng) + source shape: d (ln amp_h, ln amp_l, ln D) / d seeds
+    full = np.stack([zero + seeds[name] for name in GEOMETRY_SEEDS], axis=1)
+    lnd = full[2]
     ln_w = (weight * lnd).sum(axis=4, keepdims=True) - lnd  # station axis of the stack
     grads = []
-    for g_amp, amp in ((g_lnh, amp_h), (g_lnl, amp_l)):
-        grad = _stack(g_amp, shape, ng, dtype)
+    for i, amp in ((0, amp_h), (1, amp_l)):
+        grad = full[i]
         on = np.real(amp) > 0.0
         if not on.all():
             grad = np.where(on, grad, 0.0)
-        grad += ln_w
-        grads.append(grad)
+        grads.append(grad + ln_w)
     grads.append(lnd / np.log(10.0))
     return geo, grads
 
