@@ -239,13 +239,14 @@ def observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=None):
     return out
 
 
-def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
+def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion, forward=None):
     """Values of :func:`observer_geometry` and the per-source gradients the band stage needs.
 
     ``g`` holds plain :data:`GEOMETRY_SEEDS` arrays. Returns ``(geo, grads)``: ``geo`` as from
     :func:`observer_geometry`; ``grads`` three arrays (len(GEOMETRY_SEEDS),) + source shape, the
     gradients of ln(amp_h) + ln(weight), ln(amp_l) + ln(weight) and log10(Doppler factor)
-    (0 where an amplitude vanishes: its sources radiate nothing).
+    (0 where an amplitude vanishes: its sources radiate nothing). ``forward``: the ``(geo,
+    intermediates)`` of an :func:`observer_geometry` call at the same inputs, if at hand.
 
     Hand-derived reverse mode over the intermediates of :func:`observer_geometry`, for the
     three per-source outputs ln amp_h, ln amp_l and ln D at once (each adjoint below has a
@@ -264,8 +265,11 @@ def observer_geometry_gradients(g, num_blades, num_azimuths, observer_motion):
       tau = 2 pi j / (N Omega), dist = |(rx, dy, dz)|;
     * ln w = -ln D - ln sum_j (1 / D_j), so d ln w = -d ln D + sum_j w_j d ln D_j.
     """
-    x = {}
-    geo = observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=x)
+    if forward is None:
+        x = {}
+        geo = observer_geometry(g, num_blades, num_azimuths, observer_motion, keep=x)
+    else:
+        geo, x = forward
     cp, sp, r, omega, v, c0 = (x[n] for n in ("cp", "sp", "r", "omega", "v", "c0"))
     dy, dz, rx, dist, r_r, r_p = (x[n] for n in ("dy", "dz", "rx", "dist", "r_r", "r_p"))
     ct, st, r_xe, r_ze, cos_te = (x[n] for n in ("ct", "st", "r_xe", "r_ze", "cos_te"))
@@ -478,11 +482,19 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     factor = 1
     if observer_motion == "with_hub" and num_azimuths % num_blades == 0:
         factor, num_blades = num_blades, 1
+    # A forward state (see band_mean_squares) starts with the geometry, then one entry per
+    # mechanism: filled by a call without derivatives, used once by the next call with them.
+    states = iter(state) if (state and with_derivatives) else None
     if with_derivatives:
-        geo, geo_grads = observer_geometry_gradients(geo_in, num_blades, num_azimuths,
-                                                     observer_motion)
+        geo, geo_grads = observer_geometry_gradients(
+            geo_in, num_blades, num_azimuths, observer_motion,
+            forward=None if states is None else next(states)["geometry"])
     else:
-        geo = observer_geometry(geo_in, num_blades, num_azimuths, observer_motion)
+        kept = None if state is None else {}
+        geo = observer_geometry(geo_in, num_blades, num_azimuths, observer_motion, keep=kept)
+        if state is not None:
+            state.clear()
+            state.append({"geometry": (geo, kept)})
     mechs = source_mechanisms(sec["U"], sec["alpha_deg"], sec["chord"], sec["span"], sec["c0"],
                               sec["nu"], 1.0, 1.0, boundary_layer=boundary_layer, h=h,
                               psi_deg=psi_deg)
@@ -497,15 +509,10 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     # The time weight enters every band mean square as a factor: ln w joins the per-source
     # exponent, so the sums over blades and stations are plain sums.
     ln_w = np.log(w)
-    # One forward state per mechanism (see band_mean_squares): filled by a call without
-    # derivatives, reused (once) by the next call with them.
-    states = iter(state) if (state and with_derivatives) else None
     # Scratch arrays per mechanism (the same ones in the forward and the derivative pass, so
     # that a forward state's arrays are the ones its derivative pass continues from).
     works = (lambda i: None) if workspace is None else workspace.part
     if not with_derivatives:
-        if state is not None:
-            state.clear()
         total = 0.0
         next_mech = 0
         for group, el in parts:
