@@ -1,23 +1,15 @@
 """examples/multipoint.py: three operating points sharing one blade, mean efficiency objective,
 KS cap on OASPL; complex-step totals, N2, recorder read-back, and the optimization itself."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import openmdao.api as om
 import pytest
 
 from propnoise.testing import assert_all_totals
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "multipoint.py"
-
-
 @pytest.fixture(scope="module")
-def multipoint():
-    spec = importlib.util.spec_from_file_location("multipoint_example", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+def multipoint(load_script):
+    module = load_script("examples/multipoint.py")
     return module
 
 

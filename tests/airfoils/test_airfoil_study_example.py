@@ -1,6 +1,5 @@
 """examples/airfoil_study.py: a user's coordinate file -> section model -> the case-1 sweep."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -14,13 +13,9 @@ DATA = Path(__file__).parent / "data"
 
 
 @pytest.fixture()
-def example(monkeypatch, airfoil_cache):
+def example(monkeypatch, airfoil_cache, load_script):
     monkeypatch.setenv(CACHE_ENV_VAR, str(airfoil_cache))
-    spec = importlib.util.spec_from_file_location("airfoil_study",
-                                                  REPO / "examples" / "airfoil_study.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("examples/airfoil_study.py")
 
 
 def test_example_passes_the_users_section_to_the_sweep(example, monkeypatch, tmp_path, capsys):

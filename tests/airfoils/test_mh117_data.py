@@ -62,15 +62,9 @@ def test_published_mh117_facts_at_re_1p5e6(table):
     assert slope == pytest.approx(6.3, abs=0.15)
 
 
-def test_generator_records_paths_relative_to_the_project(tmp_path):
+def test_generator_records_paths_relative_to_the_project(tmp_path, load_script):
     """scripts/generate_mh117_polars.py writes no machine-specific path into the header."""
-    import importlib.util
-    from pathlib import Path
-
-    script = Path(__file__).resolve().parents[2] / "scripts" / "generate_mh117_polars.py"
-    spec = importlib.util.spec_from_file_location("generate_mh117_polars", script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script("scripts/generate_mh117_polars.py")
     inside = module.REPO / "data" / "airfoils" / "mh117.dat"
     cmd = module.recorded_command(["--coords", str(inside), "--output",
                                    str(tmp_path / "new.polar"), "--step", "0.5"])

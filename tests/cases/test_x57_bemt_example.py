@@ -1,25 +1,17 @@
 """examples/x57_bemt.py: it runs, and it analyses the study's one starting blade."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from propnoise.cases import x57
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "x57_bemt.py"
+@pytest.fixture()
+def example(load_script):
+    return load_script("examples/x57_bemt.py")
 
 
-def _example():
-    spec = importlib.util.spec_from_file_location("x57_bemt_example", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_example_runs_and_analyses_initial_design(capsys):
-    prob = _example().main()
+def test_example_runs_and_analyses_initial_design(capsys, example):
+    prob = example.main()
     out = capsys.readouterr().out
     assert "thrust" in out and "efficiency" in out and out.count("\n") > 15
     blade = x57.initial_design()
@@ -42,7 +34,7 @@ def test_example_runs_and_analyses_initial_design(capsys):
         thrust, rel=1e-9)
 
 
-def test_example_follows_initial_design(monkeypatch):
+def test_example_follows_initial_design(monkeypatch, load_script):
     """The example has no blade of its own: change initial_design and the example follows."""
     from propnoise.airfoils import AnalyticAirfoil
 
@@ -55,6 +47,6 @@ def test_example_follows_initial_design(monkeypatch):
         return blade
 
     monkeypatch.setattr(x57, "initial_design", other_blade)
-    prob = _example().build_problem(AnalyticAirfoil())
+    prob = load_script("examples/x57_bemt.py").build_problem(AnalyticAirfoil())
     assert prob.get_val("chord", units="m")[0] == pytest.approx(np.full(15, 0.08))
     assert prob.get_val("theta", units="deg")[0][[0, -1]] == pytest.approx([60.0, 20.0])

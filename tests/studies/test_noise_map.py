@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from propnoise.studies import noise_map as nm
-from propnoise.studies.runner import make_client
 from propnoise.studies.toy import straight_flyover_levels
 
 pytest.importorskip("distributed")
@@ -23,16 +22,11 @@ def test_ground_grid_and_chunks():
         nm.chunk_slices(10, 0)
 
 
-def test_dask_map_equals_single_process_and_closed_form():
+def test_dask_map_equals_single_process_and_closed_form(client):
     obs = nm.ground_grid(np.linspace(-500, 500, 21), np.linspace(-400, 400, 17))
     serial = nm.noise_map(straight_flyover_levels, SOURCE, obs, chunk_size=50, progress=False)
-    client, cluster = make_client(workers=2)
-    try:
-        dist = nm.noise_map(straight_flyover_levels, SOURCE, obs, chunk_size=50, client=client,
-                            progress=False)
-    finally:
-        client.close()
-        cluster.close()
+    dist = nm.noise_map(straight_flyover_levels, SOURCE, obs, chunk_size=50, client=client,
+                        progress=False)
     for name in ("lmax", "sel"):
         np.testing.assert_array_equal(dist[name], serial[name])
     # Closed forms under the track's middle: Lmax = Lw - 10 log10(4 pi h^2) at the closest
@@ -68,7 +62,7 @@ def test_bad_observers_and_bad_results_are_rejected():
                      progress=False)
 
 
-def test_flyover_map_in_chunks_equals_one_evaluation_of_all_observers():
+def test_flyover_map_in_chunks_equals_one_evaluation_of_all_observers(client):
     """The flyover model evaluated chunk by chunk on 2 workers equals one evaluation of the
     whole set of observers (chunking is exact, not an approximation)."""
     pytest.importorskip("propnoise.flyover")
@@ -82,13 +76,8 @@ def test_flyover_map_in_chunks_equals_one_evaluation_of_all_observers():
                                  airfoil=airfoil, area_coefficient=area)
     obs = nm.ground_grid(np.linspace(-300, 300, 4), np.linspace(-200, 200, 3))
     whole = flyover_chunk(source, obs)
-    client, cluster = make_client(workers=2)
-    try:
-        chunked = nm.noise_map(flyover_chunk, source, obs, chunk_size=5, client=client,
-                               progress=False)
-    finally:
-        client.close()
-        cluster.close()
+    chunked = nm.noise_map(flyover_chunk, source, obs, chunk_size=5, client=client,
+                           progress=False)
     for name in ("lamax", "sel"):
         np.testing.assert_allclose(chunked[name], whole[name], rtol=0, atol=1e-9)
     # symmetric observers either side of the track hear the same level to within the

@@ -16,14 +16,6 @@ from propnoise.studies.toy import sleep_square
 pytest.importorskip("distributed")
 
 
-@pytest.fixture(scope="module")
-def client():
-    client, cluster = runner.make_client(workers=2)
-    yield client
-    client.close()
-    cluster.close()
-
-
 def test_results_equal_serial_execution(client, tmp_path):
     points = [{"x": x} for x in range(6)]
     records = runner.run_study(sleep_square, points, tmp_path, client=client, progress=False)

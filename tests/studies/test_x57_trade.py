@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from propnoise.studies import run_study
-from propnoise.studies.runner import make_client
 from propnoise.studies.x57_trade import (efficiency_grid, plot_efficiency_maps, trade_grid,
                                          x57_trade_point)
 
@@ -34,14 +33,9 @@ def test_trade_grid_validates_its_axes():
         trade_grid((3,), (1.5,), (float("nan"),))
 
 
-def test_distributed_study_equals_serial_runs(tmp_path):
+def test_distributed_study_equals_serial_runs(client, tmp_path):
     points = tiny_points()
-    client, cluster = make_client(workers=2)
-    try:
-        records = run_study(x57_trade_point, points, tmp_path, client=client, progress=False)
-    finally:
-        client.close()
-        cluster.close()
+    records = run_study(x57_trade_point, points, tmp_path, client=client, progress=False)
     assert len(records) == len(points)
     for point, record in zip(points, records):
         serial = x57_trade_point(point)
@@ -83,13 +77,9 @@ def test_example_runs_a_tiny_grid_and_refuses_to_overwrite(tmp_path):
     assert bad.returncode == 2 and "grid" in bad.stderr
 
 
-def test_without_distributed_the_example_says_which_extra_to_install(monkeypatch, capsys):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("x57_trade_study_example",
-                                                  ROOT / "examples" / "x57_trade_study.py")
-    example = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(example)
+def test_without_distributed_the_example_says_which_extra_to_install(monkeypatch, capsys,
+                                                                    load_script):
+    example = load_script("examples/x57_trade_study.py")
     monkeypatch.setitem(sys.modules, "distributed", None)
     assert example.main(["--blades", "3"]) == 2
     err = capsys.readouterr().err
