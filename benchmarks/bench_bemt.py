@@ -20,9 +20,10 @@ stations:
 * ``BEMTGroup`` ``run_model``: Ning's residual solved for phi at every station (bracket +
   safeguarded Newton), alpha, cl, cd, Np, Tp, thrust, torque, power, efficiency; and
   ``run_model`` + ``compute_totals`` of thrust, torque, efficiency wrt chord, theta (15
-  each), omega, v, Rhub, Rtip (exact: analytic partials, reverse mode), for the default
-  group with ``fused=True`` (one ``BEMTComp``) and the default ``fused=False`` (the four
-  components);
+  each), omega, v, Rhub, Rtip (exact: analytic partials, reverse mode), for the group
+  with ``fused=True, matrix_free=True`` (one ``BEMTMatrixFreeComp``: the partials applied as
+  Jacobian-vector products; the headline), ``fused=True`` (one ``BEMTComp``, sparse partials)
+  and the default ``fused=False`` (the four components);
 * WISDEM CCBlade ``evaluate([Uinf], [rpm], [pitch])`` with ``nSector=1``: a brentq solve of
   Ning's residual per station, the distributed loads, then rotor T, Q, P and the hub
   forces and moments Y, Z, My, Mz, Mb; with ``derivatives=True`` also its analytic
@@ -114,11 +115,12 @@ def best_times_interleaved(fns, number, repeat):
     return best
 
 
-def make_problem(airfoil, num_nodes, num_azimuths=1, incidence_deg=15.0, fused=False):
+def make_problem(airfoil, num_nodes, num_azimuths=1, incidence_deg=15.0, fused=False,
+                 matrix_free=False):
     p = om.Problem(reports=False)
     p.model.add_subsystem("bemt", BEMTGroup(num_nodes=num_nodes, num_radial=NR, num_blades=B,
                                             airfoil=airfoil, num_azimuths=num_azimuths,
-                                            fused=fused),
+                                            fused=fused, matrix_free=matrix_free),
                           promotes=["*"])
     p.setup()
     radii, dradii, chord, theta = geometry()
@@ -278,6 +280,7 @@ def group_level(airfoil, wisdem, repeat):
     design = ["chord", "theta", "omega", "v", "Rhub", "Rtip"]
     outs = ["thrust", "torque", "efficiency"]
     fused, parts = make_problem(airfoil, 1, fused=True), make_problem(airfoil, 1)
+    free = make_problem(airfoil, 1, fused=True, matrix_free=True)
 
     def with_totals(p):
         def fn():
@@ -286,29 +289,40 @@ def group_level(airfoil, wisdem, repeat):
         return fn
 
     fns = {"run": fused.run_model, "run_totals": with_totals(fused),
+           "free_run": free.run_model, "free_run_totals": with_totals(free),
            "parts_run": parts.run_model, "parts_run_totals": with_totals(parts)}
     if wisdem is not None:
         fns["cc"] = wisdem["ccblade_evaluate"]
         fns["cc_derivs"] = wisdem["ccblade_evaluate_derivs"]
     t = best_times_interleaved(fns, 20, repeat)
-    for p in (fused, parts):
+    totals = {}
+    for p in (fused, free, parts):
         p.run_model()
+        totals[id(p)] = p.compute_totals(of=outs, wrt=design)
     assert np.array_equal(fused["thrust"], parts["thrust"])
+    assert np.array_equal(free["thrust"], parts["thrust"])
+    for key, ref in totals[id(fused)].items():
+        assert np.allclose(totals[id(free)][key], ref, rtol=1e-12, atol=0.0), key
     print(f"  BEMTGroup(fused=True) run_model (1 node)   {t['run'] * 1e3:8.3f} ms "
-          f"(four components: {t['parts_run'] * 1e3:.3f} ms)")
+          f"(matrix_free=True {t['free_run'] * 1e3:.3f} ms; "
+          f"four components: {t['parts_run'] * 1e3:.3f} ms)")
     print(f"  run_model + compute_totals (3 x 6 inputs)  {t['run_totals'] * 1e3:8.3f} ms "
-          f"(four components: {t['parts_run_totals'] * 1e3:.3f} ms)")
+          f"(matrix_free=True {t['free_run_totals'] * 1e3:.3f} ms; "
+          f"four components: {t['parts_run_totals'] * 1e3:.3f} ms)")
     print(f"  compute_totals alone (difference)          "
-          f"{(t['run_totals'] - t['run']) * 1e3:8.3f} ms")
+          f"{(t['run_totals'] - t['run']) * 1e3:8.3f} ms "
+          f"(matrix_free=True {(t['free_run_totals'] - t['free_run']) * 1e3:.3f} ms)")
     if wisdem is None:
         print("  WISDEM CCBlade: not installed, no group-level ratio")
         return t
     print(f"  WISDEM CCBlade evaluate, same run          {t['cc'] * 1e3:8.3f} ms "
           f"(with derivatives {t['cc_derivs'] * 1e3:.3f} ms)")
-    print(f"  RATIO run_model / CCBlade evaluate          {t['run'] / t['cc']:8.3f} "
-          f"(four components {t['parts_run'] / t['cc']:.3f}; target <= 0.5)")
+    print(f"  RATIO run_model / CCBlade evaluate          {t['free_run'] / t['cc']:8.3f} "
+          f"matrix_free=True ({t['run'] / t['cc']:.3f} sparse partials, "
+          f"four components {t['parts_run'] / t['cc']:.3f}; target <= 0.5)")
     print(f"  RATIO run_model + compute_totals / CCBlade evaluate with derivatives "
-          f"{t['run_totals'] / t['cc_derivs']:.3f} (four components "
+          f"{t['free_run_totals'] / t['cc_derivs']:.3f} matrix_free=True "
+          f"({t['run_totals'] / t['cc_derivs']:.3f} sparse partials, four components "
           f"{t['parts_run_totals'] / t['cc_derivs']:.3f}; target <= 0.5)")
     return t
 

@@ -13,7 +13,7 @@ import pytest
 from bemt_cases import AIRFOIL, x57_problem
 from openmdao.utils.assert_utils import assert_check_partials
 
-from propnoise.bemt import BEMTComp, BEMTGroup
+from propnoise.bemt import BEMTComp, BEMTGroup, BEMTMatrixFreeComp
 
 OUTPUTS = ["phi", "alpha", "cl", "cd", "Np", "Tp", "thrust", "torque", "power", "efficiency"]
 WRT = ["radii", "dradii", "chord", "theta", "Rhub", "Rtip", "v", "omega", "rho", "mu", "c0"]
@@ -180,3 +180,79 @@ def test_partials_are_taken_at_the_root_of_the_current_inputs():
     fresh.compute_partials(fresh._inputs, want)
     for key, val in want.items():
         np.testing.assert_allclose(got[key], val, rtol=1e-9, atol=1e-12, err_msg=str(key))
+
+
+# --- BEMTMatrixFreeComp (BEMTGroup(fused=True, matrix_free=True)) ---------------------------
+
+def _matrix_free_pair(mode, **opts):
+    out = []
+    for matrix_free in (True, False):
+        p = x57_problem(num_nodes=2, fused=True, matrix_free=matrix_free, mode=mode, **opts)
+        p["v"] = [77.2, 35.0]
+        p["omega"] = [236.0, 190.0]
+        p.run_model()
+        out.append(p)
+    return out
+
+
+@pytest.mark.parametrize("mode", ["fwd", "rev"])
+@pytest.mark.parametrize("opts", OPTIONS)
+def test_matrix_free_totals_equal_the_sparse_partials(mode, opts):
+    """The Jacobian-vector products (both modes) give the totals of the sparse partials."""
+    free, sparse = _matrix_free_pair(mode, **opts)
+    assert isinstance(free.model.bemt.bemt, BEMTMatrixFreeComp)
+    assert free.model.bemt.bemt.matrix_free and not sparse.model.bemt.bemt.matrix_free
+    for name in OUTPUTS:
+        np.testing.assert_array_equal(free[name], sparse[name], err_msg=name)
+    J1 = free.compute_totals(of=OUTPUTS, wrt=WRT)
+    J2 = sparse.compute_totals(of=OUTPUTS, wrt=WRT)
+    for key, ref in J2.items():
+        scale = max(np.max(np.abs(ref)), 1e-300)
+        assert np.max(np.abs(J1[key] - ref)) <= 1e-13 * scale, key
+
+
+@pytest.mark.parametrize("opts", OPTIONS)
+def test_matrix_free_partials_complex_step(opts):
+    n, nr = 2, 4
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("c", BEMTMatrixFreeComp(num_nodes=n, num_radial=nr, num_blades=3,
+                                                  airfoil=AIRFOIL, **opts))
+    p.setup(force_alloc_complex=True)
+    p["c.Rhub"], p["c.Rtip"] = [0.15, 0.2], [0.75, 0.8]
+    frac = (np.arange(nr) + 0.5) / nr
+    p["c.radii"] = p["c.Rhub"][:, None] + (p["c.Rtip"] - p["c.Rhub"])[:, None] * frac
+    p["c.dradii"] = [[0.15, 0.14, 0.16, 0.15], [0.14, 0.15, 0.15, 0.16]]
+    p["c.chord"] = [[0.12, 0.10, 0.08, 0.06], [0.13, 0.11, 0.09, 0.07]]
+    p["c.theta"] = np.deg2rad(60.0 - 35.0 * frac) + [[0.01], [-0.02]]
+    p["c.v"], p["c.omega"] = [70.0, 30.0], [240.0, 180.0]
+    p.run_model()
+    data = p.check_partials(method="cs", out_stream=None)
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+    # Both directions were checked (the products, forward and reverse).
+    sub = data["c"][("thrust", "chord")]
+    assert "J_fwd" in sub and "J_rev" in sub
+
+
+def test_matrix_free_products_follow_an_input_change():
+    """The cached partials are recomputed once the inputs change (never stale)."""
+    design = ["chord", "theta", "omega", "v", "Rhub", "Rtip"]
+    p = x57_problem(num_nodes=1, fused=True, matrix_free=True)
+    p.run_model()
+    p.compute_totals(of=["thrust", "efficiency"], wrt=design)
+    p["v"] = p["v"] * 0.6
+    p.run_model()
+    J = p.compute_totals(of=["thrust", "efficiency"], wrt=design)
+    ref = x57_problem(num_nodes=1, fused=True)
+    ref["v"] = p["v"]
+    ref.run_model()
+    J_ref = ref.compute_totals(of=["thrust", "efficiency"], wrt=design)
+    for key, val in J_ref.items():
+        np.testing.assert_allclose(J[key], val, rtol=1e-8, atol=1e-10, err_msg=str(key))
+
+
+def test_matrix_free_needs_fused():
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("b", BEMTGroup(num_radial=4, num_blades=2, airfoil=AIRFOIL,
+                                         matrix_free=True))
+    with pytest.raises(ValueError, match="'matrix_free' needs fused=True"):
+        p.setup()

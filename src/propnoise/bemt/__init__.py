@@ -1,7 +1,8 @@
 """Blade element momentum theory (Ning's guaranteed-convergence method) as OpenMDAO components.
 
 Public: :class:`BEMTGroup`, :class:`MeshComp`, :class:`BEMTComp` (the axial model in one
-component, ``BEMTGroup(fused=True)``), and the parts :class:`InflowComp`,
+component, ``BEMTGroup(fused=True)``; :class:`BEMTMatrixFreeComp`, the same with
+Jacobian-vector products, ``matrix_free=True``), and the parts :class:`InflowComp`,
 :class:`LoadsComp`, :class:`ThrustTorqueComp`, :class:`PowerEfficiencyComp`, and for a
 propeller at incidence (``num_azimuths`` > 1) :class:`HubInflowComp` and
 :class:`RotorLoadsComp` (their kernels are in :mod:`propnoise.bemt.azimuth`). Plain-numpy
@@ -9,7 +10,7 @@ kernels are in :mod:`propnoise.bemt.kernels` (station inputs bundled as
 :class:`propnoise.bemt.kernels.StationInputs`).
 """
 
-from propnoise.bemt.bemt_comp import BEMTComp
+from propnoise.bemt.bemt_comp import BEMTComp, BEMTMatrixFreeComp
 from propnoise.bemt.bemt_group import BEMTGroup
 from propnoise.bemt.hub_inflow_comp import HubInflowComp
 from propnoise.bemt.inflow_comp import InflowComp
@@ -20,5 +21,5 @@ from propnoise.bemt.power_efficiency_comp import PowerEfficiencyComp
 from propnoise.bemt.rotor_loads_comp import RotorLoadsComp
 from propnoise.bemt.thrust_torque_comp import ThrustTorqueComp
 
-__all__ = ["BEMTGroup", "BEMTComp", "MeshComp", "InflowComp", "LoadsComp", "ThrustTorqueComp",
+__all__ = ["BEMTGroup", "BEMTComp", "BEMTMatrixFreeComp", "MeshComp", "InflowComp", "LoadsComp", "ThrustTorqueComp",
            "PowerEfficiencyComp", "BEMTConvergenceError", "HubInflowComp", "RotorLoadsComp"]

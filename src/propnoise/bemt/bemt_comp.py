@@ -143,19 +143,27 @@ class BEMTComp(om.ExplicitComponent):
                         desc="propulsive efficiency T v / P for T >= 0; T v / (P - 2 T v), "
                              "in [-1, 0), for T < 0 (brake and windmill)")
 
-        diag, node_cols = station_sparsity(n, nr)
         nodes = np.arange(n)
         # Seed order of the dual pass: phi, the station fields, the node fields that enter.
         self._wrt = STATION_FIELDS + loss_dependent_inputs(opt, NODE_FIELDS)
-        for name in self._wrt:
-            cols = diag if name in STATION_FIELDS else node_cols
-            self.declare_partials(STATION_OUTPUTS, name, rows=diag, cols=cols)
-        # Rotor totals: row = node; station inputs: one entry per station.
+        # Rotor totals depend, besides through the loads, directly on the quadrature's
+        # inputs: radii, dradii (rectangle) or radii, Rhub, Rtip (trapezoid).
         self._trapezoid = opt["integration"] == "trapezoid"
         direct = ("Rhub", "Rtip") if self._trapezoid else ("dradii",)
         self._rotor_wrt = self._wrt + tuple(k for k in direct if k not in self._wrt)
+        # The rotor blocks' column order: station-shaped inputs, then per-node inputs.
+        self._station_names = STATION_FIELDS + (() if self._trapezoid else ("dradii",))
+        self._node_names = tuple(k for k in self._rotor_wrt if k not in self._station_names)
+        self._declare_partials(n, nr, nodes)
+
+    def _declare_partials(self, n, nr, nodes):
+        """Declare the sparse partials (per station, and per node for the rotor outputs)."""
+        diag, node_cols = station_sparsity(n, nr)
+        for name in self._wrt:
+            cols = diag if name in STATION_FIELDS else node_cols
+            self.declare_partials(STATION_OUTPUTS, name, rows=diag, cols=cols)
         for name in self._rotor_wrt:
-            if name in STATION_FIELDS + ("dradii",):
+            if name in self._station_names:
                 self.declare_partials(ROTOR_OUTPUTS, name, rows=node_cols, cols=diag)
             else:
                 self.declare_partials(ROTOR_OUTPUTS, name, rows=nodes, cols=nodes)
@@ -220,7 +228,14 @@ class BEMTComp(om.ExplicitComponent):
             vals[name] = Dual(vals[name], grads[i])
         return vals["phi"], StationInputs(*(vals[k] for k in STATION_FIELDS + NODE_FIELDS))
 
-    def compute_partials(self, inputs, partials):
+    def _blocks(self, inputs):
+        """The exact partials as three dense blocks (the nonzeros of the sparse Jacobian).
+
+        ``station`` (6, len(self._wrt), n, nr): each of :data:`STATION_OUTPUTS` wrt
+        ``self._wrt`` at the same station; ``rotor_station`` (4, len(self._station_names),
+        n, nr): each of :data:`ROTOR_OUTPUTS` of a node wrt the station inputs of its
+        stations; ``rotor_node`` (4, len(self._node_names), n): wrt the per-node inputs.
+        """
         n, nr = self._shape
         m = n * nr
         B = self.options["num_blades"]
@@ -235,15 +250,13 @@ class BEMTComp(om.ExplicitComponent):
         gR = R.g.reshape(k + 1, m)
         # Implicit function theorem, station by station: dphi/dx = -(dR/dx) / (dR/dphi).
         dphi = gR[1:] / -gR[0]
-        total = {"phi": dphi, "alpha": -dphi}
-        total["alpha"][STATION_FIELDS.index("theta")] += 1.0
-        for out in ("cl", "cd", "Np", "Tp"):
+        station = np.empty((len(STATION_OUTPUTS), k, m))
+        station[0] = dphi
+        station[1] = -dphi
+        station[1, STATION_FIELDS.index("theta")] += 1.0
+        for row, out in enumerate(("cl", "cd", "Np", "Tp"), start=2):
             g = loads[out].g.reshape(k + 1, m)
-            total[out] = g[1:] + g[0] * dphi
-        for out in STATION_OUTPUTS:
-            tot = total[out]
-            for slot, name in enumerate(wrt):
-                partials[out, name] = tot[slot]
+            station[row] = g[1:] + g[0] * dphi
 
         # Rotor totals. thrust = sum_j aT_j Np_j, torque = sum_j aQ_j Tp_j per node, plus the
         # direct dependence of the quadrature on radii, dradii (rectangle) or radii, Rhub,
@@ -269,18 +282,17 @@ class BEMTComp(om.ExplicitComponent):
                               "dradii": np.stack([(B * Np).reshape(-1), (B * Tp * r).reshape(-1)])}
             node_direct = {}
         # (2, k, m): d(thrust, torque)/dx through the loads, station by station.
-        dTQ = np.stack([aT.reshape(-1) * total["Np"], aQ.reshape(-1) * total["Tp"]])
+        dTQ = np.stack([aT.reshape(-1) * station[4], aQ.reshape(-1) * station[5]])
         ks = len(STATION_FIELDS)
-        station_names = STATION_FIELDS + (() if self._trapezoid else ("dradii",))
-        station = np.zeros((2, len(station_names), m))
-        station[:, :ks] = dTQ[:, :ks]
+        station_names, node_names = self._station_names, self._node_names
+        rotor_station = np.zeros((4, len(station_names), m))
+        rotor_station[:2, :ks] = dTQ[:, :ks]
         for name, val in station_direct.items():
-            station[:, station_names.index(name)] += val
-        node_names = self._rotor_wrt[ks:] if self._trapezoid else self._rotor_wrt[ks:-1]
-        node = np.zeros((2, len(node_names), n))
-        node[:, :k - ks] = dTQ[:, ks:].reshape(2, k - ks, n, nr).sum(axis=-1)
+            rotor_station[:2, station_names.index(name)] += val
+        rotor_node = np.zeros((4, len(node_names), n))
+        rotor_node[:2, :k - ks] = dTQ[:, ks:].reshape(2, k - ks, n, nr).sum(axis=-1)
         for name, val in node_direct.items():
-            node[:, node_names.index(name)] += val
+            rotor_node[:2, node_names.index(name)] += val
 
         T, Q = integrate_loads(Np, Tp, r, dr, Rhub, Rtip, B, self.options["integration"])
         v, om_ = inputs["v"], inputs["omega"]
@@ -289,19 +301,126 @@ class BEMTComp(om.ExplicitComponent):
         # Power = Q omega, efficiency(T, Q, v, omega): per-node factors (repeated over the
         # stations of each node for station inputs).
         rep = np.repeat
-        station_P = rep(om_, nr) * station[1]
-        station_eff = rep(eT, nr) * station[0] + rep(eQ, nr) * station[1]
-        node_P = om_ * node[1]
-        node_eff = eT * node[0] + eQ * node[1]
+        rotor_station[2] = rep(om_, nr) * rotor_station[1]
+        rotor_station[3] = rep(eT, nr) * rotor_station[0] + rep(eQ, nr) * rotor_station[1]
+        rotor_node[2] = om_ * rotor_node[1]
+        rotor_node[3] = eT * rotor_node[0] + eQ * rotor_node[1]
         i_om, i_v = node_names.index("omega"), node_names.index("v")
-        node_P[i_om] += Q
-        node_eff[i_om] += de["omega"]
-        node_eff[i_v] += de["v"]
-        for names, (dT, dQ, dP, deff) in ((station_names, (station[0], station[1], station_P,
-                                                           station_eff)),
-                                          (node_names, (node[0], node[1], node_P, node_eff))):
-            for slot, name in enumerate(names):
-                partials["thrust", name] = dT[slot]
-                partials["torque", name] = dQ[slot]
-                partials["power", name] = dP[slot]
-                partials["efficiency", name] = deff[slot]
+        rotor_node[2, i_om] += Q
+        rotor_node[3, i_om] += de["omega"]
+        rotor_node[3, i_v] += de["v"]
+        return (station.reshape(len(STATION_OUTPUTS), k, n, nr),
+                rotor_station.reshape(4, len(station_names), n, nr), rotor_node)
+
+    def compute_partials(self, inputs, partials):
+        station, rotor_station, rotor_node = self._blocks(inputs)
+        m = self._shape[0] * self._shape[1]
+        for row, out in enumerate(STATION_OUTPUTS):
+            for slot, name in enumerate(self._wrt):
+                partials[out, name] = station[row, slot].reshape(m)
+        for row, out in enumerate(ROTOR_OUTPUTS):
+            for slot, name in enumerate(self._station_names):
+                partials[out, name] = rotor_station[row, slot].reshape(m)
+            for slot, name in enumerate(self._node_names):
+                partials[out, name] = rotor_node[row, slot]
+
+
+class BEMTMatrixFreeComp(BEMTComp):
+    """:class:`BEMTComp` with its exact partials applied as Jacobian-vector products.
+
+    The same component (options, variables, outputs bit for bit, the same exact partials),
+    but OpenMDAO calls :meth:`compute_jacvec_product` instead of storing about a hundred
+    sparse sub-Jacobians at every linearization: the partials are computed once per input
+    vector (:meth:`BEMTComp._blocks`, kept until the inputs change) and each product is a
+    few array operations. This roughly halves the cost of ``compute_totals`` for a model of
+    one or a few nodes with few seeds, the case of a driver's gradient
+    (``benchmarks/bench_bemt.py --group-only``). ``BEMTGroup(fused=True,
+    matrix_free=True)`` uses it.
+
+    When not to use it: a parent ``DirectSolver`` needs an assembled Jacobian and builds it
+    from one product per column (slow for many nodes), and OpenMDAO's total-derivative
+    coloring cannot see the per-station sparsity (a matrix-free component is dense to it).
+    Use :class:`BEMTComp` there.
+    """
+
+    def _declare_partials(self, n, nr, nodes):
+        # Matrix free: nothing stored. Which inputs each output depends on (for OpenMDAO's
+        # relevance graph) is "all of them", as for any matrix-free component.
+        self._cached = None
+        self._layout = None
+
+    def compute_partials(self, inputs, partials):
+        """Nothing to store (the products are taken in :meth:`compute_jacvec_product`)."""
+
+    def _vector_layout(self):
+        """Offsets of every variable in the component's flat input and output vectors (the
+        order OpenMDAO lays them out: the order they were added), and the rows and columns
+        of the nonzeros of :meth:`BEMTComp._blocks` (raveled in that order) in them."""
+        n, nr = self._shape
+        offsets, sizes = {}, {}
+        for iotype in ("input", "output"):
+            meta = self.get_io_metadata(iotypes=iotype, metadata_keys=["size"])
+            start = 0
+            for name, m in meta.items():
+                offsets[iotype, name], sizes[iotype, name] = start, m["size"]
+                start += m["size"]
+            sizes[iotype] = start
+        station = np.arange(n * nr).reshape(n, nr)
+        node = np.repeat(np.arange(n)[:, None], nr, axis=1)
+        rows, cols = [], []
+
+        def add(row, col):
+            row, col = np.broadcast_arrays(row, col)
+            rows.append(row.ravel())
+            cols.append(col.ravel())
+
+        for out in STATION_OUTPUTS:
+            for name in self._wrt:
+                local = station if name in STATION_FIELDS else node
+                add(offsets["output", out] + station, offsets["input", name] + local)
+        for out in ROTOR_OUTPUTS:
+            for name in self._station_names:
+                add(offsets["output", out] + node, offsets["input", name] + station)
+        for out in ROTOR_OUTPUTS:
+            for name in self._node_names:
+                add(offsets["output", out] + np.arange(n), offsets["input", name] + np.arange(n))
+        # The loops run in the raveled order of the blocks: station (o, k, i, j), then
+        # rotor_station (o, k, i, j), then rotor_node (o, k, i).
+        return dict(rows=np.concatenate(rows), cols=np.concatenate(cols), offsets=offsets,
+                    sizes=sizes)
+
+    def _cached_data(self, inputs):
+        """The nonzeros of the Jacobian at ``inputs`` (computed once per input vector)."""
+        x = inputs.asarray()
+        cached = self._cached
+        if cached is None or x.dtype != cached[0].dtype or not np.array_equal(cached[0], x):
+            data = np.concatenate([b.ravel() for b in self._blocks(inputs)])
+            cached = self._cached = (x.copy(), data)
+        return cached[1]
+
+    def _scope_mask(self, vector, iotype, names):
+        """1 on the entries of the variables of ``vector`` in scope (OpenMDAO restricts a
+        product to the variables relevant to the current seed), 0 elsewhere."""
+        layout = self._layout
+        mask = np.zeros(layout["sizes"][iotype])
+        for name in names:
+            if name in vector:
+                start = layout["offsets"][iotype, name]
+                mask[start:start + layout["sizes"][iotype, name]] = 1.0
+        return mask
+
+    def compute_jacvec_product(self, inputs, d_inputs, d_outputs, mode):
+        if self._layout is None:
+            self._layout = self._vector_layout()
+        layout = self._layout
+        data = self._cached_data(inputs)
+        rows, cols = layout["rows"], layout["cols"]
+        if mode == "fwd":
+            x = d_inputs.asarray() * self._scope_mask(d_inputs, "input", self._rotor_wrt)
+            y = np.bincount(rows, weights=data * x[cols], minlength=layout["sizes"]["output"])
+            d_outputs.iadd(y * self._scope_mask(d_outputs, "output",
+                                                 STATION_OUTPUTS + ROTOR_OUTPUTS))
+            return
+        y = d_outputs.asarray()
+        g = np.bincount(cols, weights=data * y[rows], minlength=layout["sizes"]["input"])
+        d_inputs.iadd(g * self._scope_mask(d_inputs, "input", self._rotor_wrt))

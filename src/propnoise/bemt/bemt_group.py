@@ -3,7 +3,7 @@
 import openmdao.api as om
 
 from propnoise.bemt._common import declare_num_azimuths, declare_section_options, section_kwargs
-from propnoise.bemt.bemt_comp import BEMTComp
+from propnoise.bemt.bemt_comp import BEMTComp, BEMTMatrixFreeComp
 from propnoise.bemt.hub_inflow_comp import HubInflowComp
 from propnoise.bemt.inflow_comp import InflowComp, declare_solver_options
 from propnoise.bemt.loads_comp import LoadsComp
@@ -36,7 +36,11 @@ class BEMTGroup(om.Group):
     :mod:`propnoise.airfoils.protocol`), ``tip_loss``, ``hub_loss`` (Prandtl, default on),
     ``integration`` (:data:`propnoise.options.INTEGRATION_METHODS`, default "rectangle"),
     ``num_bracket_points`` (default 10) and ``xtol`` (inflow tolerance, rad, default 1e-12),
-    forwarded to the components; ``fused`` (default False, see above).
+    forwarded to the components; ``fused`` (default False, see above); ``matrix_free``
+    (default False; needs ``fused=True``): the fused model as :class:`BEMTMatrixFreeComp`,
+    the same partials applied as Jacobian-vector products, which about halves
+    ``compute_totals`` for one node (but a parent ``DirectSolver`` would assemble them
+    column by column: keep it off there).
 
     Propeller at incidence: with ``num_azimuths`` = N > 1 (default 1: the axial model above,
     unchanged) the group takes ``hub_velocity_rotor`` (num_nodes, 3) [m/s], the hub's velocity
@@ -63,6 +67,10 @@ class BEMTGroup(om.Group):
                                   "faster) or as the four components inflow -> loads -> "
                                   "thrust_torque -> power_efficiency (False, default); same "
                                   "outputs bit for bit, totals equal to rounding")
+        self.options.declare("matrix_free", default=False, types=bool,
+                             desc="with fused=True, apply the partials as Jacobian-vector "
+                                  "products (BEMTMatrixFreeComp: faster compute_totals for "
+                                  "few nodes; not for a parent DirectSolver or coloring)")
 
     def setup(self):
         opt = self.options
@@ -70,8 +78,12 @@ class BEMTGroup(om.Group):
             return self._setup_azimuths()
         size = dict(num_nodes=opt["num_nodes"], num_radial=opt["num_radial"])
         section = section_kwargs(opt)
+        if opt["matrix_free"] and not opt["fused"]:
+            raise ValueError(f"{self.msginfo}: option 'matrix_free' needs fused=True (the "
+                             "four-component chain has sparse partials only)")
         if opt["fused"]:
-            self.add_subsystem("bemt", BEMTComp(**size, **section,
+            comp = BEMTMatrixFreeComp if opt["matrix_free"] else BEMTComp
+            self.add_subsystem("bemt", comp(**size, **section,
                                                 integration=opt["integration"],
                                                 num_bracket_points=opt["num_bracket_points"],
                                                 xtol=opt["xtol"]),
