@@ -21,5 +21,6 @@ from propnoise.bemt.power_efficiency_comp import PowerEfficiencyComp
 from propnoise.bemt.rotor_loads_comp import RotorLoadsComp
 from propnoise.bemt.thrust_torque_comp import ThrustTorqueComp
 
-__all__ = ["BEMTGroup", "BEMTComp", "BEMTMatrixFreeComp", "MeshComp", "InflowComp", "LoadsComp", "ThrustTorqueComp",
-           "PowerEfficiencyComp", "BEMTConvergenceError", "HubInflowComp", "RotorLoadsComp"]
+__all__ = ["BEMTGroup", "BEMTComp", "BEMTMatrixFreeComp", "MeshComp", "InflowComp",
+           "LoadsComp", "ThrustTorqueComp", "PowerEfficiencyComp", "BEMTConvergenceError",
+           "HubInflowComp", "RotorLoadsComp"]
