@@ -14,8 +14,9 @@ Run:  python benchmarks/bench_flyover.py [--quick] [--map-observers N ...] [--on
     32 times, 3 blades, 15 stations) built directly with GroundNoiseGroup, broadband on
     (defaults: 30 bands, 32 source azimuths), impedance ground, ISO 9613-1, LAmax and SEL of
     ``la_total``: run_model and compute_totals (12 responses, rev, with respect to the inputs
-    above plus alpha, phi, cl, cd and flow_resistivity); goal run_model + compute_totals <= 3x
-    run_model, i.e. totals / run <= 2.
+    above plus alpha, phi, cl, cd and flow_resistivity), both after a change of the inputs and
+    interleaved (best of each); goal run_model + compute_totals <= 3x run_model, i.e.
+    totals / run <= 2.
 (map) Map size -- 50 nodes x N ground observers (default N = 1,000, 2,500 and 10,000) x 16
     times x 3 blades x 15 stations, free field (ground="none"; a rigid ground doubles the
     work), ISO 9613-1 absorption, run_model only with ``setup(derivatives=False)`` (a map needs
@@ -97,6 +98,20 @@ def best_of(fn, repeats):
         wall.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     return min(wall), min(cpu)
+
+
+def best_of_interleaved(fns, repeats):
+    """:func:`best_of` of each of ``fns`` (a dict), the calls interleaved (a, b, a, b, ...) so
+    that every candidate sees the same machine load; returns {name: (wall, cpu)}."""
+    wall = {k: [] for k in fns}
+    cpu = {k: [] for k in fns}
+    for _ in range(repeats):
+        for key, fn in fns.items():
+            t0, c0 = time.perf_counter(), time.process_time()
+            fn()
+            wall[key].append(time.perf_counter() - t0)
+            cpu[key].append(time.process_time() - c0)
+    return {k: (min(wall[k]), min(cpu[k])) for k in fns}
 
 
 def design_size(repeats):
@@ -194,14 +209,19 @@ def takeoff_totals(repeats, ground="impedance", options=None):
     nn, no = prob.get_val("la_total").shape
     wrt = WRT + BROADBAND_WRT + (["flow_resistivity"] if ground == "impedance" else [])
     prob.run_model()
-    run = best_of(prob.run_model, repeats)
 
-    def totals():
+    # Both candidates move the inputs first (nothing computed at the last point is reused),
+    # and are interleaved: run, run + totals, run, run + totals, ...
+    def run_only():
         prob.set_val("omega", prob.get_val("omega") * (1.0 + 1e-9))
         prob.run_model()
+
+    def totals():
+        run_only()
         prob.compute_totals(of=["lamax", "sel"], wrt=wrt)
 
-    both = best_of(totals, repeats)
+    best = best_of_interleaved({"run": run_only, "both": totals}, repeats)
+    run, both = best["run"], best["both"]
     tot = (both[0] - run[0], both[1] - run[1])
     _, _, nt, nr, nb = takeoff_size()
     print(f"(a) take-off size: {nn} nodes x {no} observers (3 microphones x 2 propellers) x "

@@ -330,3 +330,32 @@ def test_bad_diameter_max_is_refused_before_any_point(tmp_path, capsys):
     with pytest.raises(ValueError, match="diameter_max must be"):
         sweep.run_sweep(2, points=2, diameter_max=0.5, output_dir=tmp_path / "x", stream=False)
     assert not (tmp_path / "x").exists()
+
+
+def test_boundary_layer_flag_names_its_folder_and_needs_the_total_metric(capsys, monkeypatch):
+    assert str(sweep.default_output_dir(1, metric="oaspl_a_total",
+                                        boundary_layer="tripped")).endswith(
+        "x57_case1_oaspl_a_total_tripped")
+    # refused with the tonal metric, before any work (no sweep is started)
+    monkeypatch.setattr(sweep, "run_sweep", lambda *a, **k: pytest.fail("sweep started"))
+    assert sweep.main(["--boundary-layer", "tripped"], case=1) == 2
+    assert "--metric oaspl_a_total" in capsys.readouterr().err
+    # with the total metric, the option reaches the problem as a broadband option
+    seen = {}
+
+    def fake_run_sweep(case, **kwargs):
+        seen.update(kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep, "run_sweep", fake_run_sweep)
+    assert sweep.main(["--metric", "oaspl_a_total", "--boundary-layer", "tripped",
+                       "--no-plots"], case=1) == 130
+    assert seen["broadband_options"] == {"boundary_layer": "tripped"}
+    assert str(seen["output_dir"]).endswith("x57_case1_oaspl_a_total_tripped")
+
+
+def test_tripped_front_records_its_boundary_layer():
+    study = sweep.X57Front(1, metric="oaspl_a_total",
+                           problem_kwargs={"broadband_options": {"boundary_layer": "tripped"}})
+    assert study.settings()["boundary_layer"] == "tripped"
+    assert "boundary_layer" not in sweep.X57Front(1, metric="oaspl_a_total").settings()

@@ -347,6 +347,25 @@ def test_figures_from_results(tiny_front, tmp_path):
     assert all(f.stat().st_size > 10_000 for f in files)
 
 
+def test_a_record_re_evaluated_reproduces_its_levels(tiny_front):
+    """noise_from_record with the record's own model (rigid, axial, broadband on) gives back
+    the LAmax of tones and total the study recorded (the recorded trajectory nodes and blade
+    are the only state it needs): the re-evaluation behind the report's heard columns."""
+    from propnoise.cases.takeoff import noise_group as ng
+    from propnoise.cases.takeoff import plotting
+
+    _, data, _ = tiny_front
+    point = data["points"][-1]
+    airfoil, _ = x57.analytic_mh117_fit()
+    out = plotting.noise_from_record(point, np.asarray(point["microphone_position_m"]),
+                                     num_segments=3, airfoil=airfoil, broadband=True,
+                                     num_times=ng.NUM_TIMES)
+    names = point["microphone_names"]
+    np.testing.assert_allclose(out["lamax"], [point["lamax_db"][m] for m in names], atol=0.02)
+    np.testing.assert_allclose(out["lamax_total"], [point["lamax_total_db"][m] for m in names],
+                               atol=0.02)
+
+
 def test_example_refuses_existing_results_and_resumes(tiny_front, capsys):
     """The example's folder safety and --resume (the engine's): a second run without --resume
     is refused (exit 2, nothing written); --resume finds both points done and re-solves

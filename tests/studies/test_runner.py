@@ -28,6 +28,17 @@ def test_results_equal_serial_execution(client, tmp_path):
     # the tasks ran on the cluster's worker processes, not in this one
     assert {r["worker"]["pid"] for r in records} <= {
         pid for pid in client.run(os.getpid).values()}
+    # each record names the versions its worker ran with (the report prints them)
+    import numpy
+    import openmdao
+    import scipy
+
+    import propnoise
+
+    for r in records:  # (and Dymos's, where the worker has imported it)
+        assert {k: r["versions"][k] for k in ("propnoise", "numpy", "scipy", "openmdao")} == {
+            "propnoise": propnoise.__version__, "numpy": numpy.__version__,
+            "scipy": scipy.__version__, "openmdao": openmdao.__version__}
 
 
 def test_a_failing_point_is_recorded_and_the_study_goes_on(client, tmp_path):

@@ -141,6 +141,7 @@ from pathlib import Path
 
 import numpy as np
 
+from propnoise import _provenance
 from propnoise.cases import driver_adapter
 from propnoise.studies.runner import StudyFolderError, check_study_folder
 
@@ -235,17 +236,8 @@ def clean(value):
 
 def versions():
     """Versions of the packages that make a result: propnoise, numpy, scipy, OpenMDAO (and
-    Dymos when it is loaded)."""
-    import openmdao
-    import scipy
-
-    import propnoise
-
-    out = {"propnoise": propnoise.__version__, "numpy": np.__version__,
-           "scipy": scipy.__version__, "openmdao": openmdao.__version__}
-    if "dymos" in sys.modules:
-        out["dymos"] = getattr(sys.modules["dymos"], "__version__", None)
-    return out
+    Dymos when it is loaded); see :func:`propnoise._provenance.versions`."""
+    return _provenance.versions()
 
 
 def hidden_targets(targets, max_step):

@@ -7,12 +7,16 @@ Reads, under ``--results`` (each one optional; a missing folder gets a page sayi
 
 * ``x57_case1/``, ``x57_case2/``, ``x57_case2_dmax3/`` — ``results.json`` of the X-57 sweeps
   (``examples/x57_case1.py``, ``examples/x57_case2.py [--diameter-max 3.0]``);
-* ``x57_case1_oaspl_a_total/`` (and ``x57_case1_oaspl_a_total_tripped/``) — the case-1 front
-  constrained on the A-weighted total (``examples/x57_case1.py --metric oaspl_a_total``); the
-  broadband table re-runs the model at the stored designs;
+* ``x57_case1_oaspl_a_total/`` (and ``x57_case1_oaspl_a_total_tripped/``, the same with a
+  tripped boundary layer) and ``x57_case2_oaspl_a_total/`` — the fronts constrained on the
+  A-weighted total (``examples/x57_caseN.py --metric oaspl_a_total``); the broadband tables
+  re-run the model at the stored designs;
+* ``x57_case1_analytic/``, ``x57_case2_analytic/`` — the fronts with the smooth section model
+  (``--airfoil analytic``), the cross-check table;
 * ``x57_trade/`` (or ``x57_trade_study/``) — the Dask trade study's point records
   (``examples/x57_trade_study.py``);
-* ``x57_takeoff/`` — the take-off study's ``results.json``.
+* ``x57_takeoff/`` and ``x57_takeoff_tones_rigid/`` — the take-off fronts (on the total over
+  grass at incidence, and on the tones over a rigid ground with axial propellers).
 
 Writes ``OUTPUT/results/*.md`` (Markdown tables, each headed by the command that made the
 results, the versions recorded in the results file and what a rerun reproduces; the guide pages
@@ -42,10 +46,16 @@ COMMANDS = {
     "x57_case2_dmax3": "python examples/x57_case2.py --diameter-max 3.0",
     "x57_case1_oaspl_a_total": "python examples/x57_case1.py --metric oaspl_a_total "
                                "--maxiter 400",
-    "x57_case1_oaspl_a_total_tripped": "sweep.run_sweep(..., broadband_options="
-                                       "{'boundary_layer': 'tripped'})",
+    "x57_case1_oaspl_a_total_tripped": "python examples/x57_case1.py --metric oaspl_a_total "
+                                       "--maxiter 400 --boundary-layer tripped",
+    "x57_case2_oaspl_a_total": "python examples/x57_case2.py --metric oaspl_a_total "
+                               "--maxiter 400",
+    "x57_case1_analytic": "python examples/x57_case1.py --airfoil analytic",
+    "x57_case2_analytic": "python examples/x57_case2.py --airfoil analytic",
     "x57_trade": "python examples/x57_trade_study.py",
-    "x57_takeoff": "python examples/x57_takeoff.py",
+    "x57_takeoff": "python examples/x57_takeoff.py --points 5 --final-delta -8",
+    "x57_takeoff_tones_rigid": "python examples/x57_takeoff.py --metric la --ground rigid "
+                               "--incidence off --output results/x57_takeoff_tones_rigid",
 }
 TRADE_FOLDERS = ("x57_trade", "x57_trade_study")
 REPRODUCE = ("A rerun of the same command reproduces these numbers bit for bit only with the "
@@ -375,49 +385,152 @@ def costs_page(sweeps):
 
 
 # ----------------------------------------------------------------------------- broadband
-def broadband_rows(tonal, total, evaluate=None):
+def broadband_rows(tonal, total, evaluate=None, broadband_options=None, total_word=""):
     """Rows (label, point, levels) of the broadband design table; ``evaluate(point)`` returns
-    the levels of a stored design (default: re-run the tonal + broadband model)."""
+    the levels of a stored design (default: re-run the tonal + broadband model, with
+    ``broadband_options``); ``tonal`` None leaves out the tonal front's design."""
     if evaluate is None:
-        from propnoise.cases.broadband_figures import evaluate_design as evaluate
+        from propnoise.cases.broadband_figures import evaluate_design
+
+        def evaluate(point):
+            return evaluate_design(point, broadband_options)
     designs = [("unconstrained optimum", total["points"][0]),
-               (f"quietest on the A-weighted total "
+               (f"quietest on the A-weighted total{total_word} "
                 f"({_num(total['points'][-1].get('delta_target_db'), '+.1f')} dB(A))",
-                total["points"][-1]),
-               (f"quietest on the tonal OASPL, the paper's constraint "
-                f"({_num(tonal['points'][-1].get('delta_target_db'), '+.1f')} dB)",
-                tonal["points"][-1])]
+                total["points"][-1])]
+    if tonal is not None:
+        designs.append((f"quietest on the tonal OASPL, the paper's constraint "
+                        f"({_num(tonal['points'][-1].get('delta_target_db'), '+.1f')} dB)",
+                        tonal["points"][-1]))
     return [(label, p, evaluate(p)) for label, p in designs]
 
 
-def broadband_table(rows):
-    lines = ["| design | efficiency, % | tonal OASPL, dB | tonal, dB(A) | broadband, dB(A) | "
-             "total, dB(A) | chord centroid, cm | peak chord, cm (at r, m) | tip chord, cm |",
-             "|---|---|---|---|---|---|---|---|---|"]
+def broadband_table(rows, case=1):
+    """Efficiency and levels of the designs of :func:`broadband_rows`; case 1 adds the chord
+    distribution, case 2 the diameter and the rotation rate."""
+    cols = ["design", "efficiency, %", "tonal OASPL, dB", "tonal, dB(A)", "broadband, dB(A)",
+            "total, dB(A)"]
+    cols += (["diameter, m", "Ω, rad/s"] if case == 2 else
+             ["chord centroid, cm", "peak chord, cm (at r, m)", "tip chord, cm"])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for label, p, ev in rows:
-        c, r = np.asarray(p["chord_m"], float), np.asarray(p["radii_m"], float)
-        k = int(np.argmax(c))
-        lines.append(f"| {label} | {100 * float(ev['efficiency']):.2f} | "
-                     f"{float(ev['oaspl']):.2f} | {float(ev['oaspl_a']):.2f} | "
-                     f"{float(ev['oaspl_a_broadband']):.2f} | {float(ev['oaspl_a_total']):.2f} | "
-                     f"{100 * chord_centroid_m(p):.1f} | {100 * c[k]:.1f} ({r[k]:.2f}) | "
-                     f"{100 * c[-1]:.2f} |")
+        row = [label, f"{100 * float(ev['efficiency']):.2f}", f"{float(ev['oaspl']):.2f}",
+               f"{float(ev['oaspl_a']):.2f}", f"{float(ev['oaspl_a_broadband']):.2f}",
+               f"{float(ev['oaspl_a_total']):.2f}"]
+        if case == 2:
+            row += [_num(p.get("diameter_m"), ".3f"), _num(p.get("omega_rad_s"), ".1f")]
+        else:
+            c, r = np.asarray(p["chord_m"], float), np.asarray(p["radii_m"], float)
+            k = int(np.argmax(c))
+            row += [f"{100 * chord_centroid_m(p):.1f}", f"{100 * c[k]:.1f} ({r[k]:.2f})",
+                    f"{100 * c[-1]:.2f}"]
+        lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 
-def broadband_page(tonal, total, evaluate=None):
-    pts = total.get("points", [])
+def _front_costs(name, data):
+    pts = data.get("points", [])
+    return (f"the {name}: {_converged(pts)}/{len(pts)} converged, "
+            f"{int(_cost(pts, 'iterations'))} iterations, {_cost(pts, 'wall_s'):.1f} s of "
+            "optimization")
+
+
+def broadband_page(tonal, total, evaluate=None, case=1):
+    """Case ``case``'s fronts on the tonal OASPL and on the A-weighted total, compared by the
+    tonal + broadband model (MH117, untripped) at their stored designs."""
+    tonal_dir, total_dir = f"x57_case{case}", f"x57_case{case}_oaspl_a_total"
     extra = (f"The levels are re-evaluated by the tonal + broadband model (MH117, untripped) at "
-             f"the designs stored in `x57_case1/` and `x57_case1_oaspl_a_total/`. The front on "
-             f"the total: {_converged(pts)}/{len(pts)} converged, "
-             f"{int(_cost(pts, 'iterations'))} iterations, {_cost(pts, 'wall_s'):.1f} s of "
-             f"optimization; the tonal front: {int(_cost(tonal['points'], 'iterations'))} "
-             f"iterations, {_cost(tonal['points'], 'wall_s'):.1f} s. Versions of the tonal "
-             f"front: {versions_text(tonal)[len('Versions: '):]}")
-    return (header("X-57 case 1, tonal against A-weighted total",
-                   (COMMANDS["x57_case1_oaspl_a_total"], COMMANDS["x57_case1"]),
-                   total, extra)
-            + broadband_table(broadband_rows(tonal, total, evaluate)))
+             f"the designs stored in `{tonal_dir}/` and `{total_dir}/`; "
+             f"{_front_costs('front on the total', total)}; "
+             f"{_front_costs('tonal front', tonal)}. Versions of the tonal front: "
+             f"{versions_text(tonal)[len('Versions: '):]}")
+    return (header(f"X-57 case {case}, tonal against A-weighted total",
+                   (COMMANDS[total_dir], COMMANDS[tonal_dir]), total, extra)
+            + broadband_table(broadband_rows(tonal, total, evaluate), case))
+
+
+def broadband_tripped_page(tripped, evaluate=None):
+    """Case 1's front on the A-weighted total with a tripped boundary layer in BPM."""
+    extra = ("The levels are re-evaluated with the tripped BPM model at the designs stored in "
+             f"`x57_case1_oaspl_a_total_tripped/`; {_front_costs('front', tripped)}.")
+    rows = broadband_rows(None, tripped, evaluate, {"boundary_layer": "tripped"},
+                          ", tripped")
+    return (header("X-57 case 1, A-weighted total with a tripped boundary layer",
+                   COMMANDS["x57_case1_oaspl_a_total_tripped"], tripped, extra)
+            + broadband_table(rows))
+
+
+# ----------------------------------------------------------------------------- analytic
+def _change_points(data):
+    """Efficiency lost from the first to the last converged point, in points (or None)."""
+    ok = _ok(data)
+    if len(ok) < 2:
+        return None
+    return 100 * (ok[0]["efficiency"] - ok[-1]["efficiency"])
+
+
+def _first_on_bound(data, bound_m=0.01, tol_m=1e-4):
+    """Target of the first point whose tip chord is on ``bound_m`` (within ``tol_m``)."""
+    for p in data.get("points", []):
+        chord = p.get("chord_m")
+        if chord is not None and abs(float(chord[-1]) - bound_m) <= tol_m:
+            return p.get("delta_target_db")
+    return None
+
+
+def analytic_page(case1, case2, mh117_case1=None, mh117_case2=None):
+    """The fronts with the smooth section model (``--airfoil analytic``) side by side, and the
+    numbers that compare them with the MH117 fronts."""
+    def col(data, fmt_row):
+        return [fmt_row(p) for p in (data or {}).get("points", [])]
+
+    left = col(case1, lambda p: [_num(p.get("delta_target_db"), "+.1f"),
+                                 _num(100 * p["efficiency"] if p.get("efficiency") is not None
+                                      else None, ".2f"),
+                                 _num(100 * p["chord_m"][-1] if p.get("chord_m") else None,
+                                      ".2f")])
+    right = col(case2, lambda p: [_num(p.get("delta_target_db"), "+.1f"),
+                                  _num(100 * p["efficiency"] if p.get("efficiency") is not None
+                                       else None, ".2f"),
+                                  _num(p.get("diameter_m"), ".2f"),
+                                  _num(p.get("omega_rad_s"), ".1f")])
+    cols = ["case 1 target, dB", "efficiency, %", "tip chord, cm", "", "case 2 target, dB",
+            "efficiency, %", "D, m", "Ω, rad/s"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for i in range(max(len(left), len(right))):
+        a = left[i] if i < len(left) else ["", "", ""]
+        b = right[i] if i < len(right) else ["", "", "", ""]
+        lines.append("| " + " | ".join(a + [""] + b) + " |")
+
+    def pair(fn, data, ref, fmt):
+        mine = None if data is None else fn(data)
+        theirs = None if ref is None else fn(ref)
+        return f"{_num(mine, fmt)} (MH117: {_num(theirs, fmt)})"
+
+    sentences = []
+    if case1 is not None:
+        last = _num(case1["points"][-1].get("delta_target_db"), "+.1f")
+        sentences.append(f"case 1 pays {pair(_change_points, case1, mh117_case1, '.2f')} "
+                         f"points of efficiency for {last} dB; its tip chord is on the 1 cm "
+                         f"bound from {pair(_first_on_bound, case1, mh117_case1, '+.1f')} dB "
+                         "on")
+    if case2 is not None:
+        last = _num(case2["points"][-1].get("delta_target_db"), "+.1f")
+        d = [p.get("diameter_m") for p in case2.get("points", []) if p.get("diameter_m")]
+        om_ = [p.get("omega_rad_s") for p in case2.get("points", []) if p.get("omega_rad_s")]
+        sentences.append(f"case 2 pays {pair(_change_points, case2, mh117_case2, '.2f')} points "
+                         f"for {last} dB, with D {_num(min(d) if d else None, '.3f')}–"
+                         f"{_num(max(d) if d else None, '.3f')} m and Ω from "
+                         f"{_num(om_[0] if om_ else None, '.1f')} to "
+                         f"{_num(om_[-1] if om_ else None, '.1f')} rad/s")
+    improved = sum(_backward_improved(d.get("points", [])) for d in (case1, case2) if d)
+    extra = ("Compared with the MH117 fronts: " + "; ".join(sentences) + ". The backward pass "
+             f"improved {improved} point(s) of the two analytic fronts.") if sentences else ""
+    data = case1 if case1 is not None else case2
+    commands = [COMMANDS[f] for f, d in (("x57_case1_analytic", case1),
+                                         ("x57_case2_analytic", case2)) if d is not None]
+    return (header("X-57 fronts with the smooth section model (analytic MH117 fit)", commands,
+                   data, extra) + "\n".join(lines) + "\n")
 
 
 # ----------------------------------------------------------------------------- trade study
@@ -452,10 +565,87 @@ def words(key):
     return re.sub(r"(\d)(m|km|s)\b", r"\1 \2", text)
 
 
-def takeoff_page(data):
-    """The take-off front: limit, constrained level, energies, cruise efficiency, and at every
-    microphone (names in words) the LAmax of the tones and, where recorded, of the tones +
-    broadband total and the EPNL; the settings the front was made with."""
+TAKEOFF_TITLES = {
+    "x57_takeoff": "X-57 take-off study",
+    "x57_takeoff_tones_rigid": "X-57 take-off study on the tones, rigid ground, axial "
+                               "propellers",
+}
+
+
+def _at_centreline(point, key):
+    """``point[key]`` (a trajectory time series) at the x of the centreline microphone, by
+    linear interpolation in x (None when not recorded)."""
+    pos, val = point.get("position_m"), point.get(key)
+    mics = dict(zip(point.get("microphone_names") or [],
+                    point.get("microphone_position_m") or [], strict=False))
+    mic = mics.get("centreline_2500m")
+    if pos is None or val is None or mic is None:
+        return None
+    x = np.asarray(pos, float)[:, 0]
+    order = np.argsort(x)
+    return float(np.interp(float(mic[0]), x[order], np.asarray(val, float)[order]))
+
+
+def heard_levels(point, settings=None):
+    """LAmax of the tones + broadband total per microphone (a dict by name) of a recorded
+    take-off design re-evaluated with the default heard model: grass (impedance ground),
+    propellers at incidence, broadband on, the reported noise grid and 32 samples."""
+    from propnoise.cases.takeoff import noise_group as ng
+    from propnoise.cases.takeoff import plotting as takeoff_plotting
+
+    settings = settings or {}
+    out = takeoff_plotting.noise_from_record(
+        point, np.asarray(point["microphone_position_m"]),
+        num_segments=settings.get("num_segments", 5), ground="impedance", incidence=True,
+        broadband=True, num_times=ng.NUM_TIMES)
+    return dict(zip(point["microphone_names"], (float(v) for v in out["lamax_total"]),
+                    strict=True))
+
+
+def _axial_table(points, mics):
+    """Axial against pitched rotor (a record's ``axial`` block): levels axial -> pitched and
+    the pitched rotor's mean thrust against the axial one over the noise nodes."""
+    rows = [p for p in points if isinstance(p.get("axial"), dict)]
+    if not rows:
+        return ""
+    keys = [("lamax_total_db", "LAmax total", mics[:1] + mics[1:]),
+            ("lamax_db", "LAmax tones", mics[:1]), ("epnl_db", "EPNL", mics[:1])]
+    cols = ["target ΔLAmax, dB"] + [f"{label} {words(m)}, axial → pitched"
+                                   for key, label, ms in keys for m in ms]
+    cols.append("thrust, pitched vs axial, %")
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for p in rows:
+        ax = p["axial"]
+        row = [_num(p.get("delta_target_db"), "+.1f")]
+        for key, _, ms in keys:
+            for m in ms:
+                a, b = (ax.get(key) or {}).get(m), (p.get(key) or {}).get(m)
+                if a is None or b is None:
+                    row.append("—")
+                else:
+                    row.append(f"{_num(a, '.2f')} → {_num(b, '.2f')} ({_num(b - a, '+.2f')})")
+        pitched = (p.get("noise_history") or {}).get("thrust_n")
+        axial = ax.get("thrust_n")
+        if pitched is not None and axial is not None:
+            ratio = 100.0 * (np.asarray(pitched, float) / np.asarray(axial, float) - 1.0)
+            row.append(f"{ratio.min():+.2f} … {ratio.max():+.2f}")
+        else:
+            row.append("—")
+        lines.append("| " + " | ".join(row) + " |")
+    model = rows[0]["axial"].get("model", "the axial rotor")
+    return ("\n**Axial against pitched rotor**, the same designs re-evaluated with the axial "
+            f"model ({model}) against the pitched rotor of the table above:\n\n"
+            + "\n".join(lines) + "\n")
+
+
+def takeoff_page(data, folder="x57_takeoff", heard=None):
+    """A take-off front: limit, constrained level, energies, cruise efficiency (and the
+    actuator-disk limit), the rotation rate and height over the centreline microphone, and at
+    every microphone (names in words) the LAmax of the tones and, where recorded, of the tones
+    + broadband total and the EPNL; the SEL of the tones and of the total at the centreline;
+    with ``heard`` (a function of a record) the LAmax of each design heard with the default
+    model; an axial-against-pitched table where the records hold one; the settings the front
+    was made with."""
     points = data.get("points", [])
     mics = []
     for p in points:
@@ -467,9 +657,25 @@ def takeoff_page(data):
         per_mic.append(("lamax_total_db", "LAmax total", "dB(A)"))
     if any(p.get("epnl_db") for p in points):
         per_mic.append(("epnl_db", "EPNL", "EPNdB"))
+    metric = data.get("metric") or (points[0].get("metric") if points else None)
+    sel_keys = [(key, label) for key, label in (("sel_db", "tones"), ("sel_total_db", "total"))
+                if any((p.get(key) or {}).get("centreline_2500m") is not None for p in points)]
+    has_path = any(_at_centreline(p, "omega_rad_s") is not None for p in points)
+    has_ideal = any(p.get("actuator_disk_efficiency") is not None for p in points)
+    has_axial = any(isinstance(p.get("axial"), dict) for p in points)
+    # the default heard model (grass, incidence, broadband) at designs made without it
+    heard_mics = mics[:2]
+    heard_values = ({id(p): heard(p) for p in points if p.get("chord_m") is not None}
+                    if heard is not None else {})
     cols = (["target ΔLAmax, dB", "LAmax limit, dB(A)", "constrained LAmax, dB(A)",
              "mission energy, MJ", "climb energy, MJ", "cruise efficiency, %"]
+            + (["η ideal, %"] if has_ideal else [])
             + [f"{label} {words(m)}, {unit}" for key, label, unit in per_mic for m in mics]
+            + [f"SEL {label} centreline 2500 m, dB(A)" for _, label in sel_keys]
+            + (["LAmax total centreline 2500 m, axial rotor, dB(A)"] if has_axial else [])
+            + ([f"LAmax total {words(m)}, grass + incidence, dB(A)" for m in heard_mics]
+               if heard_values else [])
+            + (["Ω over the centreline microphone, rad/s", "h there, m"] if has_path else [])
             + ["iterations", "time, s", "converged"])
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for p in points:
@@ -479,7 +685,21 @@ def takeoff_page(data):
         row = [_num(p.get("delta_target_db"), "+.1f"), _num(p.get("lamax_limit_db"), ".2f"),
                _num(p.get("lamax_constrained_db"), ".2f"), _num(mj[0], ".3f"),
                _num(mj[1], ".3f"), _num(None if eta is None else 100 * eta, ".2f")]
+        if has_ideal:
+            ideal = p.get("actuator_disk_efficiency")
+            row.append(_num(None if ideal is None else 100 * ideal, ".1f"))
         row += [_num((p.get(key) or {}).get(m), ".2f") for key, _, _ in per_mic for m in mics]
+        row += [_num((p.get(key) or {}).get("centreline_2500m"), ".2f") for key, _ in sel_keys]
+        if has_axial:
+            row.append(_num(((p.get("axial") or {}).get("lamax_total_db") or {})
+                            .get("centreline_2500m"), ".2f"))
+        if heard_values:
+            row += [_num(heard_values.get(id(p), {}).get(m), ".2f") for m in heard_mics]
+        if has_path:
+            pos = p.get("position_m")
+            row += [_num(_at_centreline(p, "omega_rad_s"), ".1f"),
+                    _num(None if pos is None else _at_centreline(
+                        dict(p, h_m=[q[2] for q in pos]), "h_m"), ".1f")]
         row += [str(p.get("iterations", "—")), _num(p.get("wall_s"), ".1f"),
                 "yes" if p.get("success") is True else "**no**"]
         lines.append("| " + " | ".join(row) + " |")
@@ -489,11 +709,17 @@ def takeoff_page(data):
         ("flow_resistivity_pa_s_m2", "flow resistivity [Pa s/m^2]"),
         ("incidence", "incidence")) if first.get(key) is not None]
     extra = ((f"Settings: {', '.join(settings)}. " if settings else "")
-             + f"The constraint is on the {data.get('metric') or 'LAmax'} at the centreline "
+             + f"The constraint is on the {metric or 'LAmax'} at the centreline "
              f"microphone. Reference level: {_num(data.get('lamax_ref_db'), '.2f')} dB(A); "
-             f"{_converged(points)}/{len(points)} points converged.")
-    return (header("X-57 take-off study", COMMANDS["x57_takeoff"], data, extra)
-            + "\n".join(lines) + "\n")
+             f"{_converged(points)}/{len(points)} points converged, "
+             f"{int(_cost(points, 'iterations'))} SLSQP iterations and "
+             f"{_cost(points, 'wall_s'):.0f} s of optimization in all.")
+    if heard_values:
+        extra += (" The \"grass + incidence\" columns re-evaluate each stored design with the "
+                  "default heard model (impedance ground, propellers at incidence, tones + "
+                  "broadband; `propnoise.cases.report.heard_levels`).")
+    return (header(TAKEOFF_TITLES.get(folder, folder), COMMANDS.get(folder, folder), data, extra)
+            + "\n".join(lines) + "\n" + _axial_table(points, mics))
 
 
 # ----------------------------------------------------------------------------- driver
@@ -507,10 +733,11 @@ def _has(folder):
     return (folder / "results.json").exists()
 
 
-def generate(results="results", output="docs", figures=True, evaluate=None):
+def generate(results="results", output="docs", figures=True, evaluate=None, heard=None):
     """Write the tables (and figures) of every results folder present; returns the paths.
 
-    ``evaluate(point)`` replaces the broadband model re-run (tests).
+    ``evaluate(point)`` replaces the broadband model re-run and ``heard(point)`` the take-off
+    re-evaluation with the heard model (:func:`heard_levels`) (tests).
     """
     results, output = Path(results), Path(output)
     tables, figs = output / "results", output / "figures"
@@ -533,14 +760,29 @@ def generate(results="results", output="docs", figures=True, evaluate=None):
     _write(tables / "x57_costs.md", costs_page(sweeps) if sweeps else
            absent("X-57 sweep costs", results / "x57_case1", COMMANDS["x57_case1"]), written)
 
-    tonal_dir, total_dir = results / "x57_case1", results / "x57_case1_oaspl_a_total"
-    if _has(tonal_dir) and _has(total_dir):
-        _write(tables / "broadband_x57.md",
-               broadband_page(load_json(tonal_dir), load_json(total_dir), evaluate), written)
-    else:
-        _write(tables / "broadband_x57.md",
-               absent("broadband X-57 table", total_dir, COMMANDS["x57_case1_oaspl_a_total"]),
-               written)
+    for case, page in ((1, "broadband_x57.md"), (2, "broadband_x57_case2.md")):
+        tonal_dir = results / f"x57_case{case}"
+        total_dir = results / f"x57_case{case}_oaspl_a_total"
+        if _has(tonal_dir) and _has(total_dir):
+            _write(tables / page, broadband_page(load_json(tonal_dir), load_json(total_dir),
+                                                 evaluate, case), written)
+        else:
+            _write(tables / page,
+                   absent(f"broadband X-57 case {case} table", total_dir,
+                          COMMANDS[f"x57_case{case}_oaspl_a_total"]), written)
+    tripped_dir = results / "x57_case1_oaspl_a_total_tripped"
+    _write(tables / "broadband_x57_tripped.md",
+           broadband_tripped_page(load_json(tripped_dir), evaluate) if _has(tripped_dir) else
+           absent("broadband X-57 tripped table", tripped_dir,
+                  COMMANDS["x57_case1_oaspl_a_total_tripped"]), written)
+
+    analytic = {case: load_json(results / f"x57_case{case}_analytic")
+                for case in (1, 2) if _has(results / f"x57_case{case}_analytic")}
+    _write(tables / "x57_analytic.md",
+           analytic_page(analytic.get(1), analytic.get(2), found.get("x57_case1"),
+                         found.get("x57_case2")) if analytic else
+           absent("X-57 analytic-section fronts", results / "x57_case1_analytic",
+                  COMMANDS["x57_case1_analytic"]), written)
 
     trade_dir = next((results / f for f in TRADE_FOLDERS if (results / f / "points").is_dir()),
                      None)
@@ -560,14 +802,20 @@ def generate(results="results", output="docs", figures=True, evaluate=None):
                       "points/"),
                written)
 
-    takeoff = results / "x57_takeoff"
-    if _has(takeoff):
-        _write(tables / "x57_takeoff.md", takeoff_page(load_json(takeoff)), written)
-    else:
-        print(f"note: {takeoff}/results.json absent: the take-off table is not generated "
-              f"({COMMANDS['x57_takeoff']} makes it)")
-        _write(tables / "x57_takeoff.md",
-               absent("X-57 take-off study", takeoff, COMMANDS["x57_takeoff"]), written)
+    for folder in TAKEOFF_TITLES:
+        takeoff = results / folder
+        if _has(takeoff):
+            data = load_json(takeoff)
+            reevaluate = None
+            if folder == "x57_takeoff_tones_rigid":
+                settings = data.get("settings")
+                reevaluate = heard or (lambda p, s=settings: heard_levels(p, s))
+            _write(tables / f"{folder}.md", takeoff_page(data, folder, reevaluate), written)
+        else:
+            print(f"note: {takeoff}/results.json absent: the take-off table is not generated "
+                  f"({COMMANDS[folder]} makes it)")
+            _write(tables / f"{folder}.md",
+                   absent(TAKEOFF_TITLES[folder], takeoff, COMMANDS[folder]), written)
 
     if figures:
         written += draw_figures(results, figs, dict(sweeps), trade_dir, records)
@@ -591,6 +839,10 @@ def draw_figures(results, figs, sweeps, trade_dir, records):
             results / "x57_case1", results / "x57_case1_oaspl_a_total", figs,
             results / "x57_case1_oaspl_a_total_tripped")
         out += [spectra, front]
+    for folder, prefix in (("x57_takeoff", "takeoff_"),
+                           ("x57_takeoff_tones_rigid", "takeoff_tones_rigid_")):
+        if _has(results / folder):
+            out += _takeoff_figures(results / folder, figs, prefix)
     if records:
         from propnoise.studies.x57_trade import plot_efficiency_maps
 
@@ -608,6 +860,19 @@ def draw_figures(results, figs, sweeps, trade_dir, records):
             out.append(plot_noise_map(m["x"], m["y"], m["sel"], figs / "x57_trade_sel_map.png",
                                       title=title, track=([m["x"][0], m["x"][-1]], [0.0, 0.0])))
     return [Path(p) for p in out]
+
+
+def _takeoff_figures(folder, figs, prefix):
+    """The take-off front's figures (:func:`propnoise.cases.takeoff.plotting.plot_front`),
+    with the section model and segments the front was made with."""
+    from propnoise.cases import x57
+    from propnoise.cases.takeoff import plotting as takeoff_plotting
+
+    data = load_json(folder)
+    settings = data.get("settings") or {}
+    airfoil = x57.analytic_mh117_fit()[0] if settings.get("airfoil") == "analytic" else None
+    return takeoff_plotting.plot_front(data, figs, airfoil=airfoil, prefix=prefix,
+                                       settings_dir=folder)
 
 
 def main(argv=None):
@@ -629,7 +894,8 @@ def main(argv=None):
 
 
 __all__ = ["VERSION_PACKAGES", "COMMANDS", "generate", "sweep_table", "sweep_page",
-           "costs_page", "paper_claims_table", "broadband_table", "trade_page", "takeoff_page",
+           "costs_page", "paper_claims_table", "broadband_table", "broadband_page",
+           "broadband_tripped_page", "analytic_page", "trade_page", "takeoff_page", "heard_levels",
            "recorded_versions", "words",
            "versions_text", "current_versions", "chord_centroid_m", "tip_helical_mach", "main"]
 

@@ -81,9 +81,11 @@ def _uses_table(model):
 
 
 def default_output_dir(case, diameter_max=x57.DIAMETER_MAX_M, airfoil=x57.AIRFOIL_NAME,
-                       airfoil_model="auto", metric="oaspl"):
+                       airfoil_model="auto", metric="oaspl", boundary_layer="untripped"):
     """``results/x57_caseN/``; the larger-diameter variant of case 2 and runs with another
-    section model get their own folders (``..._dmax3``, ``..._analytic``, ``..._neuralfoil``)."""
+    section model get their own folders (``..._dmax3``, ``..._analytic``, ``..._neuralfoil``), and
+    so do a metric other than the tonal OASPL (``..._oaspl_a_total``) and a tripped boundary
+    layer in the broadband model (``..._tripped``)."""
     name = f"x57_case{case}"
     if case == 2 and not math.isclose(diameter_max, x57.DIAMETER_MAX_M):
         name += f"_dmax{diameter_max:g}"
@@ -94,6 +96,8 @@ def default_output_dir(case, diameter_max=x57.DIAMETER_MAX_M, airfoil=x57.AIRFOI
         name += f"_{airfoil_model}"
     if metric != "oaspl":
         name += f"_{metric}"
+    if boundary_layer != "untripped":
+        name += f"_{boundary_layer}"
     return Path("results") / name
 
 
@@ -187,6 +191,9 @@ class X57Front(engine.FrontStudy):
                     "airfoil": self.airfoil_name, "airfoil_model": self.airfoil_model}
         if self.metric != "oaspl":  # absent for the paper's metric: older folders still resume
             settings["metric"] = self.metric
+        layer = (self.problem_kwargs.get("broadband_options") or {}).get("boundary_layer")
+        if layer not in (None, "untripped"):  # absent by default, as the metric
+            settings["boundary_layer"] = layer
         return settings
 
     def cold_starts(self):
@@ -340,8 +347,10 @@ def run_sweep(case=1, *, points=None, final_delta=None, output_dir=None, optimiz
     final_delta = DEFAULTS[case]["final_delta"] if final_delta is None else float(final_delta)
     targets = sweep_targets(points, final_delta)
     if output_dir is None:
+        layer = (problem_kwargs.get("broadband_options") or {}).get("boundary_layer",
+                                                                     "untripped")
         output_dir = default_output_dir(case, diameter_max, airfoil_label(airfoil), airfoil_model,
-                                        metric)
+                                        metric, layer)
     # The folder is checked before the section model is loaded (XFOIL can take minutes).
     engine.check_fresh_output(output_dir, resume=resume, overwrite=overwrite,
                               patterns=output_patterns(case), study={"case": case})
@@ -391,7 +400,8 @@ def build_parser(case=None):
     cli.add_sweep_arguments(
         p, points_help="number of points including the unconstrained one (default 11)",
         output_help="output folder (default results/x57_caseN/, with a suffix for another "
-                    "--diameter-max, --airfoil, --airfoil-model or --metric)",
+                    "--diameter-max, --airfoil, --airfoil-model, --metric or "
+                    "--boundary-layer)",
         airfoil_help="section model: 'mh117' (default, the paper's), 'analytic' (a smooth "
                      "closed-form fit to MH117, see x57.analytic_mh117_fit) or a polar file",
         max_step=0.1,
@@ -407,6 +417,9 @@ def build_parser(case=None):
     p.add_argument("--metric", default="oaspl", choices=x57.METRICS,
                    help="constrained level: oaspl (tonal, default), oaspl_a (tonal dB(A)) or "
                         "oaspl_a_total (tonal + broadband dB(A))")
+    p.add_argument("--boundary-layer", default="untripped", choices=("untripped", "tripped"),
+                   help="boundary layer of the broadband (BPM) model with --metric "
+                        "oaspl_a_total: untripped (natural transition, default) or tripped")
     p.add_argument("--compare", type=cli.results_folder, nargs="*", default=(), metavar="DIR",
                    help="other results folders whose fronts go on the efficiency figure "
                         "(default none)")
@@ -436,15 +449,21 @@ def main(argv=None, case=None):
                          f"bound); got {diameter_max:g}")
     if args.airfoil.lower() == "analytic" and not _uses_table(args.airfoil_model):
         return cli.error("--airfoil analytic is a closed-form model; it takes no --airfoil-model")
+    if args.boundary_layer != "untripped" and args.metric != "oaspl_a_total":
+        return cli.error("--boundary-layer applies to the broadband model: use it with --metric "
+                         "oaspl_a_total")
     out_dir = args.output or default_output_dir(case, diameter_max, args.airfoil,
-                                                args.airfoil_model, args.metric)
+                                                args.airfoil_model, args.metric,
+                                                args.boundary_layer)
+    extra = ({} if args.boundary_layer == "untripped" else
+             {"broadband_options": {"boundary_layer": args.boundary_layer}})
     try:
         data = run_sweep(case, points=args.points, final_delta=args.final_delta,
                          output_dir=out_dir, optimizer=args.optimizer,
                          diameter_max=diameter_max, resume=args.resume,
                          overwrite=args.overwrite, maxiter=args.maxiter, airfoil=args.airfoil,
                          airfoil_model=args.airfoil_model, metric=args.metric,
-                         max_step=args.max_step)
+                         max_step=args.max_step, **extra)
     except ValueError as exc:  # bad settings, a refused folder, a --resume that does not match
         return cli.error(exc)
     except KeyboardInterrupt:

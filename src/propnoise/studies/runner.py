@@ -11,7 +11,8 @@ scheduler), and, in the client process, as each task completes:
 * writes the point's record atomically (temporary file + ``os.replace``, mode 0644 less the
   umask) to ``DIR/points/<key>.json``: the task's name, inputs, outputs, ``success``,
   ``message``/``traceback`` when the task raised, wall time, the worker (address, host, pid) it
-  ran on, and ``retries`` (how many times a worker died while running it);
+  ran on, the versions of propnoise, numpy, scipy and OpenMDAO it ran with (``versions``), and
+  ``retries`` (how many times a worker died while running it);
 * updates a tqdm progress bar with the counts of done, failed and retried points.
 
 Failure semantics:
@@ -56,6 +57,8 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+
+from propnoise._provenance import versions
 
 STUDY_FILE = "study.json"
 POINTS_DIR = "points"
@@ -290,7 +293,7 @@ def execute_point(task, inputs):
     will be written; ``success`` must be a real bool; non-finite outputs fail the point.
     """
     start = time.perf_counter()
-    record = {"inputs": inputs, "worker": _worker_identity()}
+    record = {"inputs": inputs, "worker": _worker_identity(), "versions": versions()}
     try:
         outputs = task(inputs)
         encoded = json_safe(outputs)

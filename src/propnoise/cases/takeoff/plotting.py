@@ -34,10 +34,14 @@ def pick_designs(data):
 
 
 def noise_from_record(record, microphones, *, num_segments, order=3, airfoil=None,
-                      area_coefficient=None, out_ptau=None, num_times=16):
-    """Re-evaluate the noise of a recorded point at other microphones (e.g. a ground grid):
-    the record's blade and trajectory nodes, the same flyover acoustics. Returns the dict of
-    :func:`propnoise.cases.takeoff.study.evaluate_noise`'s fields for these microphones."""
+                      area_coefficient=None, out_ptau=None, num_times=16, ground=None,
+                      incidence=None, broadband=False):
+    """Re-evaluate the noise of a recorded point at other microphones (e.g. a ground grid) or
+    with another model: the record's blade and trajectory nodes, the same flyover acoustics.
+    ``ground`` and ``incidence`` default to the record's; ``broadband`` adds the tones +
+    broadband total (a map of the broadband at every grid point would cost a minute per
+    design). Returns ``lamax``, ``sel``, ``la``, ``reception_time`` (and with ``broadband``
+    ``lamax_total``, ``sel_total``, ``la_total``) per microphone, both propellers."""
     from propnoise.cases.takeoff import problem as P
 
     if airfoil is None:
@@ -48,13 +52,14 @@ def noise_from_record(record, microphones, *, num_segments, order=3, airfoil=Non
     gd = trajectory.climb_transcription(num_segments, order).grid_data
     if out_ptau is None:
         out_ptau = ng.noise_grid_ptau(trajectory.RUNWAY_LENGTH_M, trajectory.X_FINAL_M)
-    # the record's ground and incidence model; tones only (a map of the broadband at every
-    # grid point would cost a minute per design)
-    incidence = bool(record.get("incidence", False))
+    if incidence is None:
+        incidence = bool(record.get("incidence", False))
+    if ground is None:
+        ground = record.get("ground", "rigid")
     sub = P.noise_problem(gd, out_ptau, microphones, airfoil=airfoil,
                           area_coefficient=area_coefficient,
                           num_radial=len(record["chord_m"]), num_times=num_times, mode="fwd",
-                          ground=record.get("ground", "rigid"), incidence=incidence)
+                          ground=ground, incidence=incidence, broadband=broadband)
     t = np.asarray(record["time_s"])
     t_nodes = t[0] + 0.5 * (gd.node_ptau + 1.0) * (t[-1] - t[0])
     pos, vel = np.asarray(record["position_m"]), np.asarray(record["velocity_m_s"])
@@ -67,12 +72,16 @@ def noise_from_record(record, microphones, *, num_segments, order=3, airfoil=Non
     sub.set_val("chord", np.asarray(record["chord_m"]))
     sub.set_val("theta", np.asarray(record["theta_rad"]))
     sub.run_model()
-    return {k: sub.get_val(k).copy() for k in ("lamax", "sel", "la", "reception_time")}
+    names = ("lamax", "sel", "la", "reception_time") + (
+        ("lamax_total", "sel_total", "la_total") if broadband else ())
+    return {k: sub.get_val(k).copy() for k in names}
 
 
 def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=300.0,
-               map_nodes=100):
-    """Draw the figures into ``out_dir``; returns the file paths."""
+               map_nodes=100, prefix=PREFIX, settings_dir=None):
+    """Draw the figures into ``out_dir`` (file names start with ``prefix``); returns the file
+    paths. ``num_segments`` defaults to the ``sweep_settings.json`` of ``settings_dir``
+    (default ``out_dir``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -81,7 +90,7 @@ def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=30
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if num_segments is None:
-        settings = out_dir / "sweep_settings.json"
+        settings = Path(settings_dir or out_dir) / "sweep_settings.json"
         num_segments = (json.loads(settings.read_text()).get("num_segments", 5)
                         if settings.exists() else 5)
     best, quiet = pick_designs(data)
@@ -107,7 +116,7 @@ def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=30
     ax2.set_xlabel("range from brake release, m")
     ax2.legend(fontsize=8)
     fig.tight_layout()
-    files.append(out_dir / f"{PREFIX}trajectory.png")
+    files.append(out_dir / f"{prefix}trajectory.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
 
@@ -130,7 +139,7 @@ def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=30
         ax.legend(fontsize=7)
     np.atleast_1d(axes)[0].set_ylabel("LA, dB(A)")
     fig.tight_layout()
-    files.append(out_dir / f"{PREFIX}la_history.png")
+    files.append(out_dir / f"{prefix}la_history.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
 
@@ -151,7 +160,7 @@ def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=30
     ax1.set_title("Front: cruise efficiency")
     ax2.set_title("Front: energy (objective)")
     fig.tight_layout()
-    files.append(out_dir / f"{PREFIX}front.png")
+    files.append(out_dir / f"{prefix}front.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
 
@@ -178,15 +187,15 @@ def plot_front(data, out_dir, *, airfoil=None, num_segments=None, map_spacing=30
         ax.set_xlabel("x from brake release, m")
     axes[0].set_ylabel("y (left), m")
     fig.colorbar(cs, ax=axes, label="SEL, dB(A)")
-    files.append(out_dir / f"{PREFIX}ground_map.png")
+    files.append(out_dir / f"{prefix}ground_map.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
     if "la_total_dba" in best["noise_history"]:
-        files += plot_heard(pair, out_dir, plt)
+        files += plot_heard(pair, out_dir, plt, prefix)
     return files
 
 
-def plot_heard(pair, out_dir, plt):
+def plot_heard(pair, out_dir, plt, prefix=PREFIX):
     """LA(t) tones vs total at the centreline microphone (both designs), and the one-third-
     octave spectrogram of the total there (band x reception time) for each design."""
     from propnoise.cases.takeoff.problem import CENTRELINE
@@ -209,7 +218,7 @@ def plot_heard(pair, out_dir, plt):
     ax.set_title(f"{name}: what is heard (two propellers)", fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    files.append(Path(out_dir) / f"{PREFIX}la_total_history.png")
+    files.append(Path(out_dir) / f"{prefix}la_total_history.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
 
@@ -229,7 +238,7 @@ def plot_heard(pair, out_dir, plt):
         ax.set_title(f"{label}: one-third-octave SPL, {name}", fontsize=9)
     np.atleast_1d(axes)[0].set_ylabel("band centre, Hz")
     fig.colorbar(mesh, ax=axes, label="band SPL (tones + broadband), dB")
-    files.append(Path(out_dir) / f"{PREFIX}spectrogram.png")
+    files.append(Path(out_dir) / f"{prefix}spectrogram.png")
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
     return files
