@@ -21,10 +21,11 @@ OPTIONS = [dict(), dict(integration="trapezoid"), dict(hub_loss=False),
            dict(tip_loss=False, hub_loss=False, integration="trapezoid")]
 
 
-def _pair(**opts):
+def _problems(variants, **opts):
+    """Two-node X-57 problems, one per dict of group options in ``variants``, run."""
     out = []
-    for fused in (True, False):
-        p = x57_problem(num_nodes=2, fused=fused, **opts)
+    for variant in variants:
+        p = x57_problem(num_nodes=2, **variant, **opts)
         p["v"] = [77.2, 35.0]
         p["omega"] = [236.0, 190.0]
         p.run_model()
@@ -32,25 +33,34 @@ def _pair(**opts):
     return out
 
 
+def _pair(**opts):
+    return _problems([dict(fused=True), dict(fused=False)], **opts)
+
+
+def _assert_same_outputs_and_totals(p, ref, rtol):
+    """Outputs bit for bit; every total within ``rtol`` of the largest entry of ``ref``'s."""
+    for name in OUTPUTS:
+        np.testing.assert_array_equal(p[name], ref[name], err_msg=name)
+    J1 = p.compute_totals(of=OUTPUTS, wrt=WRT)
+    for key, val in ref.compute_totals(of=OUTPUTS, wrt=WRT).items():
+        scale = max(np.max(np.abs(val)), 1e-300)
+        assert np.max(np.abs(J1[key] - val)) <= rtol * scale, key
+
+
 @pytest.mark.parametrize("opts", OPTIONS)
 def test_fused_outputs_are_the_parts_bit_for_bit_and_totals_agree(opts):
-    fused, parts = _pair(**opts)
-    for name in OUTPUTS:
-        np.testing.assert_array_equal(fused[name], parts[name], err_msg=name)
-    J1 = fused.compute_totals(of=OUTPUTS, wrt=WRT)
-    J2 = parts.compute_totals(of=OUTPUTS, wrt=WRT)
-    for key, ref in J2.items():
-        scale = max(np.max(np.abs(ref)), 1e-300)
-        assert np.max(np.abs(J1[key] - ref)) <= 1e-12 * scale, key
+    _assert_same_outputs_and_totals(*_pair(**opts), rtol=1e-12)
 
 
+@pytest.mark.parametrize("cls", [BEMTComp, BEMTMatrixFreeComp])
 @pytest.mark.parametrize("opts", OPTIONS)
-def test_bemt_comp_partials_complex_step(opts):
+def test_bemt_comp_partials_complex_step(opts, cls):
+    """Sparse partials, and the matrix-free products (forward and reverse), by complex step."""
     rng = np.random.default_rng(5)
     n, nr = 2, 5
     p = om.Problem(reports=False)
-    p.model.add_subsystem("c", BEMTComp(num_nodes=n, num_radial=nr, num_blades=3,
-                                        airfoil=AIRFOIL, **opts))
+    p.model.add_subsystem("c", cls(num_nodes=n, num_radial=nr, num_blades=3, airfoil=AIRFOIL,
+                                   **opts))
     p.setup(force_alloc_complex=True)
     p["c.Rhub"], p["c.Rtip"] = [0.15, 0.2], [0.75, 0.8]
     frac = (np.arange(nr) + 0.5) / nr
@@ -60,8 +70,10 @@ def test_bemt_comp_partials_complex_step(opts):
     p["c.theta"] = np.deg2rad(60.0 - 35.0 * frac) + rng.uniform(-0.05, 0.05, (n, nr))
     p["c.v"], p["c.omega"] = [70.0, 30.0], [240.0, 180.0]
     p.run_model()
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8,
-                          rtol=1e-8)
+    data = p.check_partials(method="cs", out_stream=None)
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+    if cls is BEMTMatrixFreeComp:  # both directions of the products were checked
+        assert {"J_fwd", "J_rev"} <= set(data["c"][("thrust", "chord")])
 
 
 def _fresh(values):
@@ -184,53 +196,15 @@ def test_partials_are_taken_at_the_root_of_the_current_inputs():
 
 # --- BEMTMatrixFreeComp (BEMTGroup(fused=True, matrix_free=True)) ---------------------------
 
-def _matrix_free_pair(mode, **opts):
-    out = []
-    for matrix_free in (True, False):
-        p = x57_problem(num_nodes=2, fused=True, matrix_free=matrix_free, mode=mode, **opts)
-        p["v"] = [77.2, 35.0]
-        p["omega"] = [236.0, 190.0]
-        p.run_model()
-        out.append(p)
-    return out
-
-
 @pytest.mark.parametrize("mode", ["fwd", "rev"])
 @pytest.mark.parametrize("opts", OPTIONS)
 def test_matrix_free_totals_equal_the_sparse_partials(mode, opts):
     """The Jacobian-vector products (both modes) give the totals of the sparse partials."""
-    free, sparse = _matrix_free_pair(mode, **opts)
+    free, sparse = _problems([dict(fused=True, matrix_free=True), dict(fused=True)],
+                             mode=mode, **opts)
     assert isinstance(free.model.bemt.bemt, BEMTMatrixFreeComp)
     assert free.model.bemt.bemt.matrix_free and not sparse.model.bemt.bemt.matrix_free
-    for name in OUTPUTS:
-        np.testing.assert_array_equal(free[name], sparse[name], err_msg=name)
-    J1 = free.compute_totals(of=OUTPUTS, wrt=WRT)
-    J2 = sparse.compute_totals(of=OUTPUTS, wrt=WRT)
-    for key, ref in J2.items():
-        scale = max(np.max(np.abs(ref)), 1e-300)
-        assert np.max(np.abs(J1[key] - ref)) <= 1e-13 * scale, key
-
-
-@pytest.mark.parametrize("opts", OPTIONS)
-def test_matrix_free_partials_complex_step(opts):
-    n, nr = 2, 4
-    p = om.Problem(reports=False)
-    p.model.add_subsystem("c", BEMTMatrixFreeComp(num_nodes=n, num_radial=nr, num_blades=3,
-                                                  airfoil=AIRFOIL, **opts))
-    p.setup(force_alloc_complex=True)
-    p["c.Rhub"], p["c.Rtip"] = [0.15, 0.2], [0.75, 0.8]
-    frac = (np.arange(nr) + 0.5) / nr
-    p["c.radii"] = p["c.Rhub"][:, None] + (p["c.Rtip"] - p["c.Rhub"])[:, None] * frac
-    p["c.dradii"] = [[0.15, 0.14, 0.16, 0.15], [0.14, 0.15, 0.15, 0.16]]
-    p["c.chord"] = [[0.12, 0.10, 0.08, 0.06], [0.13, 0.11, 0.09, 0.07]]
-    p["c.theta"] = np.deg2rad(60.0 - 35.0 * frac) + [[0.01], [-0.02]]
-    p["c.v"], p["c.omega"] = [70.0, 30.0], [240.0, 180.0]
-    p.run_model()
-    data = p.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-8)
-    # Both directions were checked (the products, forward and reverse).
-    sub = data["c"][("thrust", "chord")]
-    assert "J_fwd" in sub and "J_rev" in sub
+    _assert_same_outputs_and_totals(free, sparse, rtol=1e-13)
 
 
 def test_matrix_free_products_follow_an_input_change():
