@@ -572,10 +572,10 @@ TAKEOFF_TITLES = {
 }
 
 
-def _at_centreline(point, key):
-    """``point[key]`` (a trajectory time series) at the x of the centreline microphone, by
-    linear interpolation in x (None when not recorded)."""
-    pos, val = point.get("position_m"), point.get(key)
+def _at_centreline(point, val):
+    """``val`` (a series along the recorded trajectory of ``point``) at the x of the
+    centreline microphone, by linear interpolation in x (None when not recorded)."""
+    pos = point.get("position_m")
     mics = dict(zip(point.get("microphone_names") or [],
                     point.get("microphone_position_m") or [], strict=False))
     mic = mics.get("centreline_2500m")
@@ -660,7 +660,7 @@ def takeoff_page(data, folder="x57_takeoff", heard=None):
     metric = data.get("metric") or (points[0].get("metric") if points else None)
     sel_keys = [(key, label) for key, label in (("sel_db", "tones"), ("sel_total_db", "total"))
                 if any((p.get(key) or {}).get("centreline_2500m") is not None for p in points)]
-    has_path = any(_at_centreline(p, "omega_rad_s") is not None for p in points)
+    has_path = any(_at_centreline(p, p.get("omega_rad_s")) is not None for p in points)
     has_ideal = any(p.get("actuator_disk_efficiency") is not None for p in points)
     has_axial = any(isinstance(p.get("axial"), dict) for p in points)
     # the default heard model (grass, incidence, broadband) at designs made without it
@@ -697,9 +697,9 @@ def takeoff_page(data, folder="x57_takeoff", heard=None):
             row += [_num(heard_values.get(id(p), {}).get(m), ".2f") for m in heard_mics]
         if has_path:
             pos = p.get("position_m")
-            row += [_num(_at_centreline(p, "omega_rad_s"), ".1f"),
-                    _num(None if pos is None else _at_centreline(
-                        dict(p, h_m=[q[2] for q in pos]), "h_m"), ".1f")]
+            heights = None if pos is None else [q[2] for q in pos]
+            row += [_num(_at_centreline(p, p.get("omega_rad_s")), ".1f"),
+                    _num(_at_centreline(p, heights), ".1f")]
         row += [str(p.get("iterations", "—")), _num(p.get("wall_s"), ".1f"),
                 "yes" if p.get("success") is True else "**no**"]
         lines.append("| " + " | ".join(row) + " |")
