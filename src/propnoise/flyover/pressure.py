@@ -122,6 +122,34 @@ def _chunks(num_pairs, per_pair, chunk_sources):
     return [np.arange(i, min(i + step, num_pairs)) for i in range(0, num_pairs, step)]
 
 
+def _by_chunks(nn, no, ns, nt, dtype, trailing, per_pair, chunk_sources, evaluate, partials,
+               emission_times, keep_emission_times):
+    """Run ``evaluate(idx, nodes, tau)`` (one chunk of (node, observer) pairs ``idx``, their
+    nodes, the chunk's kept emission times or None; returns ``(p, partials dict, tau)``) over
+    chunks of at most ``chunk_sources`` sources and assemble what :func:`ground_pressure`
+    returns; ``trailing`` gives each partial's shape after (pairs, ns, nt)."""
+    pairs = nn * no
+    p = np.empty((pairs, ns, nt), dtype=dtype)
+    out = ({name: np.empty((pairs, ns, nt) + shape, dtype=dtype)
+            for name, shape in trailing.items()} if partials else {})
+    kept = []
+    for c, idx in enumerate(_chunks(pairs, per_pair, chunk_sources)):
+        res = evaluate(idx, idx // no, None if emission_times is None else emission_times[c])
+        p[idx] = res[0]
+        if keep_emission_times:
+            kept.append(res[-1])
+        if partials:
+            for name, val in res[1].items():
+                out[name][idx] = val
+    result = [p.reshape(nn, no, ns, nt)]
+    if partials:
+        result.append({name: val.reshape((nn, no, ns, nt) + val.shape[3:])
+                       for name, val in out.items()})
+    if keep_emission_times:
+        result.append(kept)
+    return result[0] if len(result) == 1 else tuple(result)
+
+
 def ground_pressure(t, X, elem, node, num_blades, chunk_sources=CHUNK_SOURCES,
                     partials=False, emission_times=None, keep_emission_times=False):
     """F1A pressure per path at the record times, and optionally its compact partials.
@@ -149,41 +177,20 @@ def ground_pressure(t, X, elem, node, num_blades, chunk_sources=CHUNK_SOURCES,
     nr = np.shape(elem["radii"])[1]
     B = int(num_blades)
     dtype = np.result_type(t, X, *elem.values(), *node.values())
-    pairs = nn * no
-    t_pairs = t.reshape(pairs, ns, nt)
-    X_pairs = X.reshape(pairs, ns, 3)
-    p = np.empty((pairs, ns, nt), dtype=dtype)
-    out = {}
-    if partials:
-        out["t"] = np.empty((pairs, ns, nt), dtype=dtype)
-        out["X"] = np.empty((pairs, ns, nt, 3), dtype=dtype)
-        for name in ELEMENT_INPUTS:
-            out[name] = np.empty((pairs, ns, nt, nr), dtype=dtype)
-        for name in NODE_INPUTS:
-            out[name] = np.empty((pairs, ns, nt), dtype=dtype)
+    t_pairs = t.reshape(nn * no, ns, nt)
+    X_pairs = X.reshape(nn * no, ns, 3)
+    trailing = dict(t=(), X=(3,), **{name: (nr,) for name in ELEMENT_INPUTS},
+                    **{name: () for name in NODE_INPUTS})
     phase = blade_phases(B)[None, :, None]
-    kept = []
-    for c, idx in enumerate(_chunks(pairs, ns * nt * B * nr, chunk_sources)):
-        nodes = idx // no
-        tau = None if emission_times is None else emission_times[c]
-        res = _chunk(t_pairs[idx], X_pairs[idx], {k: np.asarray(v)[nodes] for k, v in
-                                                  elem.items()},
-                     {k: np.asarray(v)[nodes] for k, v in node.items()}, B, phase, partials,
-                     tau)
-        p[idx] = res[0]
-        if keep_emission_times:
-            kept.append(res[-1])
-        if partials:
-            for name, val in res[1].items():
-                out[name][idx] = val
-    p = p.reshape(nn, no, ns, nt)
-    result = [p]
-    if partials:
-        result.append({name: val.reshape((nn, no, ns, nt) + val.shape[3:])
-                       for name, val in out.items()})
-    if keep_emission_times:
-        result.append(kept)
-    return result[0] if len(result) == 1 else tuple(result)
+
+    def evaluate(idx, nodes, tau):
+        return _chunk(t_pairs[idx], X_pairs[idx],
+                      {k: np.asarray(v)[nodes] for k, v in elem.items()},
+                      {k: np.asarray(v)[nodes] for k, v in node.items()}, B, phase, partials,
+                      tau)
+
+    return _by_chunks(nn, no, ns, nt, dtype, trailing, ns * nt * B * nr, chunk_sources,
+                      evaluate, partials, emission_times, keep_emission_times)
 
 
 def _chunk(t, X, elem, node, B, phase, partials, tau=None):
@@ -293,45 +300,22 @@ def ground_pressure_general(t, X, elem, loads, node, hub_velocity, num_blades,
     na = np.shape(loads["Np"])[1]
     B = int(num_blades)
     dtype = np.result_type(t, X, H, *elem.values(), *loads.values(), *node.values())
-    pairs = nn * no
-    t_pairs = t.reshape(pairs, ns, nt)
-    X_pairs = X.reshape(pairs, ns, 3)
-    p = np.empty((pairs, ns, nt), dtype=dtype)
-    out = {}
-    if partials:
-        out["t"] = np.empty((pairs, ns, nt), dtype=dtype)
-        out["X"] = np.empty((pairs, ns, nt, 3), dtype=dtype)
-        out["H"] = np.empty((pairs, ns, nt, 3), dtype=dtype)
-        for name in GENERAL_ELEMENT_INPUTS:
-            out[name] = np.empty((pairs, ns, nt, nr), dtype=dtype)
-        for name in GENERAL_LOAD_INPUTS:
-            out[name] = np.empty((pairs, ns, nt, na, nr), dtype=dtype)
-        for name in GENERAL_NODE_INPUTS:
-            out[name] = np.empty((pairs, ns, nt), dtype=dtype)
-    kept = []
+    t_pairs = t.reshape(nn * no, ns, nt)
+    X_pairs = X.reshape(nn * no, ns, 3)
+    trailing = dict(t=(), X=(3,), H=(3,), **{name: (nr,) for name in GENERAL_ELEMENT_INPUTS},
+                    **{name: (na, nr) for name in GENERAL_LOAD_INPUTS},
+                    **{name: () for name in GENERAL_NODE_INPUTS})
     coef_matrix = azimuth_coefficient_matrix(na)
-    for c, idx in enumerate(_chunks(pairs, ns * nt * B * nr, chunk_sources)):
-        nodes = idx // no
-        tau = None if emission_times is None else emission_times[c]
-        res = _chunk_general(t_pairs[idx], X_pairs[idx],
-                             {k: np.asarray(v)[nodes] for k, v in elem.items()},
-                             {k: np.asarray(v)[nodes] for k, v in loads.items()},
-                             {k: np.asarray(v)[nodes] for k, v in node.items()},
-                             H[nodes], B, coef_matrix, partials, tau)
-        p[idx] = res[0]
-        if keep_emission_times:
-            kept.append(res[-1])
-        if partials:
-            for name, val in res[1].items():
-                out[name][idx] = val
-    p = p.reshape(nn, no, ns, nt)
-    result = [p]
-    if partials:
-        result.append({name: val.reshape((nn, no, ns, nt) + val.shape[3:])
-                       for name, val in out.items()})
-    if keep_emission_times:
-        result.append(kept)
-    return result[0] if len(result) == 1 else tuple(result)
+
+    def evaluate(idx, nodes, tau):
+        return _chunk_general(t_pairs[idx], X_pairs[idx],
+                              {k: np.asarray(v)[nodes] for k, v in elem.items()},
+                              {k: np.asarray(v)[nodes] for k, v in loads.items()},
+                              {k: np.asarray(v)[nodes] for k, v in node.items()},
+                              H[nodes], B, coef_matrix, partials, tau)
+
+    return _by_chunks(nn, no, ns, nt, dtype, trailing, ns * nt * B * nr, chunk_sources,
+                      evaluate, partials, emission_times, keep_emission_times)
 
 
 def _chunk_general(t, X, elem, loads, node, H, B, coef_matrix, partials, tau=None):
