@@ -327,9 +327,10 @@ def _kinematics(d, C):
     return r, ir, q, qa, h, qd, ic, s, sd
 
 
-def monopole_from_dots(d, C):
-    """Thickness kernel of :func:`monopole_general` from :func:`source_dots` (duals allowed)."""
-    r, ir, q, qa, h, qd, ic, s, sd = _kinematics(d, C)
+def _monopole_forward(d, C):
+    """The thickness kernel's forward sweep: (kinematics, intermediates, value)."""
+    k = _kinematics(d, C)
+    r, ir, q, qa, h, qd, ic, s, sd = k
     qj = d["wj"] * ir
     qdd = qj + q * qa * ir + 2.0 * q * qd * ir + h * q * ir * ir - 3.0 * d["au"] * ir
     sdd = -qdd * ic
@@ -342,7 +343,13 @@ def monopole_from_dots(d, C):
     R1dd = 2.0 * Dd * Dd * iD2 * iD - Ddd * iD2
     i_s = 1.0 / s
     is2 = i_s * i_s
-    return R1dd * is2 - sd * R1d * is2 * i_s
+    val = R1dd * is2 - sd * R1d * is2 * i_s
+    return k, (qdd, sdd, Dd, Ddd, iD, iD2, R1d, R1dd, i_s, is2), val
+
+
+def monopole_from_dots(d, C):
+    """Thickness kernel of :func:`monopole_general` from :func:`source_dots` (duals allowed)."""
+    return _monopole_forward(d, C)[2]
 
 
 def dipole_from_dots(d, C):
@@ -465,22 +472,9 @@ def dipole_dots_partials(d, C):
 def monopole_dots_partials(d, C):
     """:func:`monopole_from_dots` and its derivatives with respect to the dot products and C,
     by a hand-written reverse sweep (the same numbers as :func:`dot_gradients`, faster)."""
-    k = _kinematics(d, C)
+    k, (qdd, sdd, Dd, Ddd, iD, iD2, R1d, R1dd, i_s, is2), val = _monopole_forward(d, C)
     r, ir, q, qa, h, qd, ic, s, sd = k
-    qj = d["wj"] * ir
     au = d["au"]
-    qdd = qj + q * qa * ir + 2.0 * q * qd * ir + h * q * ir * ir - 3.0 * au * ir
-    sdd = -qdd * ic
-    D = r * s
-    Dd = -q * s + r * sd
-    Ddd = -qd * s - 2.0 * q * sd + r * sdd
-    iD = 1.0 / D
-    iD2 = iD * iD
-    R1d = -Dd * iD2
-    R1dd = 2.0 * Dd * Dd * iD2 * iD - Ddd * iD2
-    i_s = 1.0 / s
-    is2 = i_s * i_s
-    val = R1dd * is2 - sd * R1d * is2 * i_s
     b_R1dd = is2
     b_R1d = -sd * is2 * i_s
     b_sd = -R1d * is2 * i_s
