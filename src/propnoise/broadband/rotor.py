@@ -190,23 +190,30 @@ def check_rotor_inputs(inputs, zero_lift_alpha=0.0, where=""):
                 axes=("node",))
     check_bound("observer_position", inputs["observer_position"], where=where,
                 axes=("node", "observer", "coordinate"))
+    check_sections(inputs, zero_lift_alpha, f"{where}: ", ax2)
+    check_subsonic(*_subsonic_speeds(inputs), where=where)
+
+
+def check_sections(inputs, zero_lift_alpha, prefix, axes):
+    """alpha* within the BPM correlations' range and a non-vanishing section load (Np, Tp),
+    else :class:`InputRangeError` (``prefix`` starts the message; ``axes`` names the index
+    axes of the section arrays, e.g. ("node", "station"))."""
+    def at(mask):
+        idx = tuple(int(i) for i in np.argwhere(mask)[0])
+        return idx, ", ".join(f"{name} {i}" for name, i in zip(axes, idx, strict=True))
+
     alpha_star = np.real(np.asarray(inputs["alpha"])) - zero_lift_alpha
-    lim = np.deg2rad(ALPHA_STAR_MAX_DEG)
-    bad = np.abs(alpha_star) > lim
+    bad = np.abs(alpha_star) > np.deg2rad(ALPHA_STAR_MAX_DEG)
     if np.any(bad):
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
+        idx, where = at(bad)
         raise InputRangeError(
-            f"{where}: alpha* = alpha - zero_lift_alpha must be within +-{ALPHA_STAR_MAX_DEG} deg "
-            f"(the range of the BPM boundary-layer correlations); got "
-            f"{np.rad2deg(alpha_star[idx]):.4g} deg at node {idx[0]}, station {idx[1]} "
-            f"(input 'alpha')")
+            f"{prefix}alpha* = alpha - zero_lift_alpha must be within +-{ALPHA_STAR_MAX_DEG} "
+            f"deg (the range of the BPM boundary-layer correlations); got "
+            f"{np.rad2deg(alpha_star[idx]):.4g} deg at {where} (input 'alpha')")
     loads = np.hypot(np.real(inputs["Np"]), np.real(inputs["Tp"]))
     if np.any(loads <= 0.0):
-        idx = tuple(int(i) for i in np.argwhere(loads <= 0.0)[0])
-        raise InputRangeError(f"{where}: the section load (Np, Tp) must not vanish (it sets the "
-                              f"inflow speed W); got Np = Tp = 0 at node {idx[0]}, "
-                              f"station {idx[1]}")
-    check_subsonic(*_subsonic_speeds(inputs), where=where)
+        raise InputRangeError(f"{prefix}the section load (Np, Tp) must not vanish (it sets the "
+                              f"inflow speed W); got Np = Tp = 0 at {at(loads <= 0.0)[1]}")
 
 
 def warn_rotor_range(inputs, where="rotor_broadband"):

@@ -61,6 +61,7 @@ from .rotor import (
     _seeded,
     _sum_stations,
     _tip_slice,
+    check_sections,
     check_subsonic,
 )
 
@@ -175,22 +176,7 @@ def check_incidence_inputs(inputs, zero_lift_alpha=0.0, where=""):
             f"V_y sin(psi) + V_z cos(psi) must be > 0 m/s at every azimuth, i.e. omega*r > "
             f"sqrt(V_y^2 + V_z^2) = {inplane[i]:.6g} m/s; got omega*r = "
             f"{slow[i, k] + inplane[i]:.6g} m/s at node {i}, station {k}")
-    alpha_star = np.real(np.asarray(inputs["alpha"])) - zero_lift_alpha
-    lim = np.deg2rad(ALPHA_STAR_MAX_DEG)
-    bad = np.abs(alpha_star) > lim
-    if np.any(bad):
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise InputRangeError(
-            f"{pre}alpha* = alpha - zero_lift_alpha must be within +-{ALPHA_STAR_MAX_DEG} deg "
-            f"(the range of the BPM boundary-layer correlations); got "
-            f"{np.rad2deg(alpha_star[idx]):.4g} deg at node {idx[0]}, azimuth {idx[1]}, "
-            f"station {idx[2]} (input 'alpha')")
-    loads = np.hypot(np.real(inputs["Np"]), np.real(inputs["Tp"]))
-    if np.any(loads <= 0.0):
-        idx = tuple(int(i) for i in np.argwhere(loads <= 0.0)[0])
-        raise InputRangeError(f"{pre}the section load (Np, Tp) must not vanish (it sets the "
-                              f"inflow speed W); got Np = Tp = 0 at node {idx[0]}, azimuth "
-                              f"{idx[1]}, station {idx[2]}")
+    check_sections(inputs, zero_lift_alpha, pre, ("node", "azimuth", "station"))
     x = {k: np.real(v) for k, v in _azimuth_layout(inputs).items()}
     with np.errstate(divide="ignore", invalid="ignore"):
         W = section_speed(x)
