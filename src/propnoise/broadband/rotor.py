@@ -578,6 +578,32 @@ def rotor_broadband(inputs, frequencies, *, num_blades, num_azimuths, state=None
     return ms, jac
 
 
+def _band_arguments(geometry, el):
+    """The observer-geometry arguments of :func:`propnoise.broadband.bpm.band_mean_squares`
+    (``geometry`` = plain amp_h, amp_l, log_doppler, ln(time weight)) for elements ``el``."""
+    amp_h, amp_l, log_d, ln_w = geometry
+    return dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
+                log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
+
+
+def _forward_total(parts, log_f, geometry, works, state=None):
+    """The forward pass: band mean squares of every mechanism of ``parts`` ((mechanisms,
+    element slice) pairs) summed over blades, azimuths and stations, (nn, no, nb). With
+    ``state`` (a list) each mechanism's forward state is appended for the derivative pass."""
+    total = 0.0
+    next_mech = 0
+    for group, el in parts:
+        g_args = _band_arguments(geometry, el)
+        for m in group:
+            st = None if state is None else {}
+            total = total + band_mean_squares(m, log_f, state=st, work=works(next_mech),
+                                              **g_args).sum(axis=(2, 3, 4))
+            next_mech += 1
+            if state is not None:
+                state.append(st)
+    return total
+
+
 def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
                            observer_motion="with_hub", boundary_layer="untripped", h=0.0,
                            psi_deg=14.0, tip=None, zero_lift_alpha=0.0, with_derivatives=False,
@@ -649,19 +675,7 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     # that a forward state's arrays are the ones its derivative pass continues from).
     works = (lambda i: None) if workspace is None else workspace.part
     if not with_derivatives:
-        total = 0.0
-        next_mech = 0
-        for group, el in parts:
-            g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                          log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
-            for m in group:
-                st = None if state is None else {}
-                total = total + band_mean_squares(m, log_f, state=st, work=works(next_mech),
-                                                  **g_args).sum(axis=(2, 3, 4))
-                next_mech += 1
-                if state is not None:
-                    state.append(st)
-        return factor * total
+        return factor * _forward_total(parts, log_f, (amp_h, amp_l, log_d, ln_w), works, state)
 
     ns = len(SEEDS)
     nn, nr = np.shape(inputs["radii"])
@@ -678,8 +692,7 @@ def _rotor_broadband_block(inputs, frequencies, *, num_blades, num_azimuths,
     next_mech = 0
     for group, el in parts:
         ne = nr if el == slice(None) else 1
-        g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                      log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
+        g_args = _band_arguments((amp_h, amp_l, log_d, ln_w), el)
         acc = [0.0, 0.0, 0.0]  # weighted ms with D_h, with D_l, and ms dS/du (per source-band)
         Jel = J[:, :, :, el, :]
 

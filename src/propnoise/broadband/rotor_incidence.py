@@ -57,7 +57,9 @@ from .bpm import (
 from .rotor import (
     OBSERVER_INPUTS,
     _accumulate,
+    _band_arguments,
     _contract_sources,
+    _forward_total,
     _seeded,
     _sum_stations,
     _tip_slice,
@@ -397,16 +399,7 @@ def rotor_broadband_incidence_block(inputs, frequencies, *, num_blades, num_azim
     ln_w = np.log(w)
     works = (lambda i: None) if workspace is None else workspace.part
     if not with_derivatives:
-        total = 0.0
-        next_mech = 0
-        for group, el in parts:
-            g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                          log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
-            for m in group:
-                total = total + band_mean_squares(m, log_f, work=works(next_mech),
-                                                  **g_args).sum(axis=(2, 3, 4))
-                next_mech += 1
-        return factor * total
+        return factor * _forward_total(parts, log_f, (amp_h, amp_l, log_d, ln_w), works)
 
     nb = log_f.size
     k_ln = LEVEL_TO_LN
@@ -436,8 +429,7 @@ def rotor_broadband_incidence_block(inputs, frequencies, *, num_blades, num_azim
         J_sec[:, :, :, el, :] += _contract_sources(coef, grad[other_sec])
 
     for group, el in parts:
-        g_args = dict(amp_h=amp_h[..., el, :], amp_l=amp_l[..., el, :],
-                      log_doppler=log_d[..., el, :], log_scale=ln_w[..., el, :])
+        g_args = _band_arguments((amp_h, amp_l, log_d, ln_w), el)
         acc = [0.0, 0.0, 0.0]
         for m in group:
             ms, ms_su, terms = band_mean_squares(m, log_f, with_derivatives=True,
