@@ -14,9 +14,10 @@ Run:  python benchmarks/bench_flyover.py [--quick] [--map-observers N ...] [--on
     32 times, 3 blades, 15 stations) built directly with GroundNoiseGroup, broadband on
     (defaults: 30 bands, 32 source azimuths), impedance ground, ISO 9613-1, LAmax and SEL of
     ``la_total``: run_model and compute_totals (12 responses, rev, with respect to the inputs
-    above plus alpha, phi, cl, cd and flow_resistivity), both after a change of the inputs and
-    interleaved (best of each); goal run_model + compute_totals <= 3x run_model, i.e.
-    totals / run <= 2.
+    above plus alpha, phi, cl, cd and flow_resistivity), both after a change of the inputs, in
+    back-to-back pairs (run, then run + totals); the headline is the median of the pairs'
+    ratios (the ratio of the best times is printed too); goal run_model + compute_totals <= 3x
+    run_model.
 (map) Map size -- 50 nodes x N ground observers (default N = 1,000, 2,500 and 10,000) x 16
     times x 3 blades x 15 stations, free field (ground="none"; a rigid ground doubles the
     work), ISO 9613-1 absorption, run_model only with ``setup(derivatives=False)`` (a map needs
@@ -98,20 +99,6 @@ def best_of(fn, repeats):
         wall.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     return min(wall), min(cpu)
-
-
-def best_of_interleaved(fns, repeats):
-    """:func:`best_of` of each of ``fns`` (a dict), the calls interleaved (a, b, a, b, ...) so
-    that every candidate sees the same machine load; returns {name: (wall, cpu)}."""
-    wall = {k: [] for k in fns}
-    cpu = {k: [] for k in fns}
-    for _ in range(repeats):
-        for key, fn in fns.items():
-            t0, c0 = time.perf_counter(), time.process_time()
-            fn()
-            wall[key].append(time.perf_counter() - t0)
-            cpu[key].append(time.process_time() - c0)
-    return {k: (min(wall[k]), min(cpu[k])) for k in fns}
 
 
 def design_size(repeats):
@@ -210,30 +197,44 @@ def takeoff_totals(repeats, ground="impedance", options=None):
     wrt = WRT + BROADBAND_WRT + (["flow_resistivity"] if ground == "impedance" else [])
     prob.run_model()
 
-    # Both candidates move the inputs first (nothing computed at the last point is reused),
-    # and are interleaved: run, run + totals, run, run + totals, ...
-    def run_only():
+    # Both candidates move the inputs first (nothing computed at the last point is reused).
+    # Each repeat times one run_model, then one run_model + compute_totals right after it: the
+    # pair sees the same machine speed (this shared machine's speed drifts by tens of % over
+    # a minute), so the median of the pairs' ratios is the headline; the ratio of the best
+    # times of each is printed too.
+    def moved():
         prob.set_val("omega", prob.get_val("omega") * (1.0 + 1e-9))
+
+    prob.compute_totals(of=["lamax", "sel"], wrt=wrt)  # warm: the first call sets things up
+    pairs = []
+    for _ in range(repeats):
+        moved()
+        t0, c0 = time.perf_counter(), time.process_time()
         prob.run_model()
-
-    def totals():
-        run_only()
+        t1, c1 = time.perf_counter(), time.process_time()
+        moved()
+        prob.run_model()
         prob.compute_totals(of=["lamax", "sel"], wrt=wrt)
-
-    best = best_of_interleaved({"run": run_only, "both": totals}, repeats)
-    run, both = best["run"], best["both"]
+        t2, c2 = time.perf_counter(), time.process_time()
+        pairs.append(((t1 - t0, c1 - c0), (t2 - t1, c2 - c1)))
+    run = tuple(min(p[0][k] for p in pairs) for k in range(2))
+    both = tuple(min(p[1][k] for p in pairs) for k in range(2))
     tot = (both[0] - run[0], both[1] - run[1])
+    ratios = [np.median([p[1][k] / p[0][k] for p in pairs]) for k in range(2)]
+    spread = [(min(p[1][k] / p[0][k] for p in pairs), max(p[1][k] / p[0][k] for p in pairs))
+              for k in range(2)]
     _, _, nt, nr, nb = takeoff_size()
     print(f"(a) take-off size: {nn} nodes x {no} observers (3 microphones x 2 propellers) x "
           f"{nt} times x {nb} blades x {nr} stations, broadband on, ground={ground!r}, "
           "ISO 9613-1, LAmax/SEL of la_total")
-    print("                          wall ms    CPU ms")
+    print("                          wall ms    CPU ms   (best of the repeats)")
     print(f"    run_model           {run[0] * 1e3:8.1f}  {run[1] * 1e3:8.1f}")
     print(f"    compute_totals      {tot[0] * 1e3:8.1f}  {tot[1] * 1e3:8.1f}   (lamax, sel: "
           f"{2 * no} responses, {sum(prob.get_val(w).size for w in wrt)} inputs, rev)")
-    print(f"    ratio totals / run  {tot[0] / run[0]:8.2f}  {tot[1] / run[1]:8.2f}")
-    print(f"    (run + totals)/run  {1 + tot[0] / run[0]:8.2f}  {1 + tot[1] / run[1]:8.2f}   "
-          "(issue 18 goal: run_model + compute_totals <= 3x run_model)", flush=True)
+    print(f"    ratio of the bests  {both[0] / run[0]:8.2f}  {both[1] / run[1]:8.2f}")
+    print(f"    (run + totals)/run  {ratios[0]:8.2f}  {ratios[1]:8.2f}   median of {repeats} "
+          f"back-to-back pairs (CPU {spread[1][0]:.2f}-{spread[1][1]:.2f}; issue 18 goal: "
+          "run_model + compute_totals <= 3x run_model)", flush=True)
     return run, tot
 
 
@@ -392,7 +393,7 @@ def main():
     if "design" in parts:
         design_size(repeats=repeats)
     if "takeoff" in parts:
-        takeoff_totals(repeats=repeats)
+        takeoff_totals(repeats=2 * repeats)  # pairs: the median needs a few
     counts = args.map_observers or ([250, 1000] if args.quick else [1000, 2500, 10000])
     if "map" in parts:
         map_size(counts, chunks=(65536, 524288))
