@@ -133,7 +133,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 import time
 import traceback
 import warnings
@@ -143,7 +142,7 @@ import numpy as np
 
 from propnoise import _provenance
 from propnoise.cases import driver_adapter
-from propnoise.studies.runner import StudyFolderError, check_study_folder
+from propnoise.studies.runner import StudyFolderError, check_study_folder, write_text_atomic
 
 
 def ignore_dymos_import_warning():
@@ -206,23 +205,13 @@ class FrontStudy:
 # --- files ------------------------------------------------------------------------------------
 
 def write_json_atomic(path, data):
-    """Write ``data`` as JSON to ``path`` through a temporary file and ``os.replace``.
+    """Write ``data`` as JSON to ``path`` through a temporary file and ``os.replace``
+    (:func:`propnoise.studies.runner.write_text_atomic`: mode 0644 less the umask, like the
+    study runner's records).
 
     NaN and infinities are refused (``ValueError``) and the previous file is kept intact.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=1, allow_nan=False)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_text_atomic(path, json.dumps(data, indent=1, allow_nan=False))
 
 
 def clean(value):

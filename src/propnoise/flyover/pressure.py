@@ -77,6 +77,12 @@ def check_sources(radii, dradii, omega, speed, c0, X, where=""):
             f"must be < 1; got {mach[n]:.6g} at node {n} (omega = {np.real(omega)[n]:.6g} "
             f"rad/s, |hub_velocity| = {np.real(speed)[n]:.6g} m/s, Rtip = {tip[n]:.6g} m): "
             "supersonic tips are outside the compact F1A")
+    _check_outside_disk(X, tip, where)
+
+
+def _check_outside_disk(X, tip, where):
+    """Every observer and ground image (X: (nn, no, ns, 3) from the hub) farther from the hub
+    than the tip radius ``tip`` (nn,), else :class:`InputRangeError`."""
     dist = np.sqrt(np.sum(np.real(X) ** 2, axis=-1))
     bad = dist <= tip[:, None, None]
     if np.any(bad):
@@ -107,14 +113,7 @@ def check_sources_general(radii, dradii, omega, hub_velocity, c0, X, where=""):
             f"{np.real(omega)[n]:.6g} rad/s, hub_velocity_rotor = ({H[0]:.6g}, {H[1]:.6g}, "
             f"{H[2]:.6g}) m/s, Rtip = {tip[n]:.6g} m): supersonic tips are outside the compact "
             "F1A")
-    dist = np.sqrt(np.sum(np.real(X) ** 2, axis=-1))
-    bad = dist <= tip[:, None, None]
-    if np.any(bad):
-        n, k, s = np.argwhere(bad)[0]
-        path = "observer" if s == 0 else "ground image of observer"
-        raise InputRangeError(
-            f"{where}: 'observer_position' must be farther from the hub than the tip radius "
-            f"({tip[n]:.6g} m); {path} {k} is {dist[n, k, s]:.6g} m from the hub at node {n}")
+    _check_outside_disk(X, tip, where)
 
 
 def _chunks(num_pairs, per_pair, chunk_sources):
